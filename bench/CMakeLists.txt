@@ -1,0 +1,3 @@
+# Google Benchmark targets (figures, not pass/fail tests).
+clickgo_add_subdirectory_if_present(projection)
+clickgo_add_subdirectory_if_present(nav)

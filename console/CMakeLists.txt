@@ -1,0 +1,1 @@
+# Qt5 operator console.

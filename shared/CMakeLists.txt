@@ -1,0 +1,3 @@
+clickgo_add_subdirectory_if_present(core)
+clickgo_add_subdirectory_if_present(transport)
+clickgo_add_subdirectory_if_present(tools)

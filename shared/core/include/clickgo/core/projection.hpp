@@ -1,0 +1,79 @@
+#pragma once
+/// @file projection.hpp
+/// @brief Pixel -> floor and floor -> pixel (paper eq. 3-5), and overlay projection.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "clickgo/core/camera_model.hpp"
+#include "clickgo/core/types.hpp"
+
+namespace clickgo::core {
+
+/// @brief Why a click or a floor point is refused. The names are the SPEC's codes.
+enum class Refusal {
+  none,
+  outside_image,
+  above_horizon,
+  beyond_range,
+  behind_camera,
+  on_obstacle,
+  stale_frame,
+  unreachable,
+};
+
+/// @brief The SPEC code ("outside_image", ...); "ok" for none.
+std::string_view refusalCode(Refusal r);
+/// @brief Plain-language sentence for an operator ("That point is above the horizon").
+std::string_view refusalMessage(Refusal r);
+/// @brief Parses a code back; nullopt for an unknown string.
+std::optional<Refusal> refusalFromCode(std::string_view code);
+
+/// @brief Result of pixel -> floor.
+struct FloorHit {
+  Refusal refusal = Refusal::none;
+  Eigen::Vector2d point_m = Eigen::Vector2d::Zero();  ///< base frame, valid when ok()
+  bool ok() const { return refusal == Refusal::none; }
+};
+
+/// @brief Result of floor -> pixel.
+struct PixelHit {
+  Refusal refusal = Refusal::none;
+  Pixel pixel;
+  bool ok() const { return refusal == Refusal::none; }
+};
+
+/// @brief A projected overlay: polylines in pixels, clipped at the image border and at a
+/// near plane in front of the camera. A polygon may split into several pieces.
+using PixelPolylines = std::vector<std::vector<Pixel>>;
+
+/// @brief Projects between the image of one camera pose and the floor z = 0.
+class Projector {
+ public:
+  /// @param camera the camera model
+  /// @param base_T_optical camera pose in the base frame (CameraRig::baseToOptical)
+  /// @param max_range_m clicks farther than this (horizontal distance from the base origin)
+  ///        are refused as beyond_range
+  Projector(const CameraModel& camera, const Eigen::Isometry3d& base_T_optical,
+            double max_range_m);
+
+  FloorHit pixelToFloor(const Pixel& p) const;
+  PixelHit floorToPixel(const Eigen::Vector2d& floor_m) const;
+  /// @brief Projects a closed polygon (closed=true) or a polyline on the floor into the
+  /// image, densified so that lens distortion bends straight edges correctly.
+  PixelPolylines projectFloorPolyline(const Polygon2D& floor_m, bool closed) const;
+
+  const CameraModel& camera() const { return camera_; }
+  const Eigen::Isometry3d& baseToOptical() const { return base_T_optical_; }
+  double maxRange() const { return max_range_m_; }
+
+ private:
+  CameraModel camera_;
+  Eigen::Isometry3d base_T_optical_;
+  Eigen::Isometry3d optical_T_base_;
+  double max_range_m_;
+};
+
+}  // namespace clickgo::core

@@ -1,0 +1,121 @@
+#pragma once
+/// @file messages.hpp
+/// @brief The messages of SPEC §5 as plain C++ values. The transport library converts them
+/// to and from the generated DDS types; nothing outside shared/transport sees those.
+///
+/// Stamps are seconds on the sender's clock (system clock, Unix epoch) unless noted.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "clickgo/core/robot_config.hpp"
+#include "clickgo/core/types.hpp"
+
+namespace clickgo::transport {
+
+/// clickgo/robots (default partition): who is on the domain.
+struct RobotAnnouncement {
+  std::string robot_id;
+  std::string name;
+  std::string model;
+  std::vector<std::string> capabilities;  ///< e.g. "click_goal", "joystick", "pan_tilt", "sim"
+};
+
+/// clickgo/video: one JPEG frame with what is needed to project a click on it.
+struct VideoFrame {
+  std::uint64_t frame_id = 0;
+  double stamp_s = 0.0;  ///< capture time
+  int width_px = 0;
+  int height_px = 0;
+  std::vector<std::uint8_t> jpeg;
+  core::JointValues joints_deg;  ///< camera joints at capture
+  core::Pose2D odom_pose;        ///< odometry pose of the base at capture
+};
+
+/// clickgo/robot_description: the robot file's content.
+struct RobotDescription {
+  std::string robot_id;
+  core::RobotConfig robot;  ///< calibration_file is not sent
+};
+
+/// clickgo/odometry.
+struct Odometry {
+  double stamp_s = 0.0;
+  core::Pose2D pose;  ///< odometry frame
+  double v_mps = 0.0;
+  double w_radps = 0.0;
+};
+
+/// clickgo/scan: one lidar revolution.
+struct Scan {
+  double stamp_s = 0.0;
+  std::vector<float> angles_rad;  ///< in the sensor frame, CCW, 0 = sensor forward
+  std::vector<float> ranges_m;    ///< NaN or 0 = no return
+  double range_max_m = 6.0;
+  core::Pose2D sensor_pose;  ///< sensor in the base frame
+  core::Pose2D odom_pose;    ///< base in the odometry frame at the scan
+};
+
+/// clickgo/nav_status.
+struct NavStatus {
+  double stamp_s = 0.0;
+  std::uint64_t goal_id = 0;
+  std::string state;   ///< idle navigating aligning arrived failed cancelled suspended
+  std::string reason;  ///< words for the operator; empty if none
+  std::string refusal; ///< SPEC refusal code when a goal or command was refused, else empty
+  core::Pose2D goal;   ///< odometry frame
+  double distance_left_m = 0.0;
+  std::string mode;    ///< "click" or "joystick"
+};
+
+/// clickgo/path: the planned path (odometry frame).
+struct Path {
+  double stamp_s = 0.0;
+  std::uint64_t goal_id = 0;
+  std::vector<core::Pose2D> poses;
+};
+
+/// clickgo/cmd_velocity: joystick command.
+struct CmdVelocity {
+  double stamp_s = 0.0;
+  std::uint64_t seq = 0;
+  double v_mps = 0.0;
+  double w_radps = 0.0;
+  bool deadman = false;  ///< true while the operator holds the control
+};
+
+/// clickgo/cmd_goal: a click on a video frame.
+struct CmdGoal {
+  double stamp_s = 0.0;
+  std::uint64_t goal_id = 0;
+  std::uint64_t frame_id = 0;
+  double u_px = 0.0;
+  double v_px = 0.0;
+  bool has_heading = false;
+  double heading_rad = 0.0;  ///< final heading in the base frame of the clicked frame
+};
+
+/// clickgo/cmd_control.
+struct CmdControl {
+  enum class Command : std::uint8_t { stop = 0, cancel = 1, resume = 2, set_mode = 3, set_joints = 4 };
+  double stamp_s = 0.0;
+  std::uint64_t seq = 0;
+  Command command = Command::stop;
+  std::string mode;              ///< for set_mode: "click" or "joystick"
+  core::JointValues joints_deg;  ///< for set_joints
+};
+
+/// clickgo/heartbeat: NTP-style stamps. The receiver of a heartbeat echoes the sender's seq
+/// and send stamp with its own receive stamp; with the arrival time t4 the sender computes
+/// rtt = (t4 - t1) - (t3 - t2) and offset = ((t2 - t1) + (t3 - t4)) / 2.
+struct Heartbeat {
+  std::string sender_id;  ///< robot id or console id
+  std::uint64_t seq = 0;
+  double send_stamp_s = 0.0;          ///< t3: sent now
+  std::uint64_t echo_seq = 0;         ///< seq of the last heartbeat received from the peer
+  double echo_send_stamp_s = 0.0;     ///< t1: that heartbeat's send stamp
+  double echo_receive_stamp_s = 0.0;  ///< t2: when it was received here
+};
+
+}  // namespace clickgo::transport

@@ -1,0 +1,15 @@
+#pragma once
+/// @file shutdown.hpp
+/// @brief SIGINT/SIGTERM handling for the programs: the handler only sets a flag.
+
+namespace clickgo::transport {
+
+/// Installs SIGINT and SIGTERM handlers (idempotent).
+void installShutdownHandlers();
+/// True once SIGINT or SIGTERM arrived (or requestShutdown() was called).
+bool shutdownRequested();
+void requestShutdown();
+/// Sleeps up to timeout_s, returning early (true) when shutdown is requested.
+bool waitForShutdown(double timeout_s);
+
+}  // namespace clickgo::transport

@@ -1,0 +1,9 @@
+# Test tiers, one folder per area. Each registers its tests with gtest_discover_tests.
+clickgo_add_subdirectory_if_present(core)
+clickgo_add_subdirectory_if_present(transport)
+clickgo_add_subdirectory_if_present(sim)
+clickgo_add_subdirectory_if_present(nav)
+clickgo_add_subdirectory_if_present(safety)
+clickgo_add_subdirectory_if_present(agent)
+clickgo_add_subdirectory_if_present(console)
+clickgo_add_subdirectory_if_present(e2e)

@@ -1,0 +1,110 @@
+#pragma once
+/// @file controller.hpp
+/// @brief The click-to-goal pipeline and navigation, as one object the agent service and the
+/// bench drive: push sensor data in, call tick(), send the returned command through safety.
+///
+/// Frames: "odom" is the corrected odometry frame (wheel odometry + ICP scan matching);
+/// goals are held in it. Everything is on the injected clock; nothing here sleeps or spawns
+/// threads, so tests and the bench run faster than real time and deterministically.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "clickgo/agent/clock.hpp"
+#include "clickgo/agent/robot_driver.hpp"
+#include "clickgo/core/projection.hpp"
+#include "clickgo/core/robot_config.hpp"
+
+namespace clickgo::nav {
+
+enum class NavState { idle, navigating, aligning, arrived, failed, cancelled, suspended };
+/// "idle", "navigating", ... (SPEC §3)
+const char* navStateName(NavState s);
+
+/// A click on a video frame.
+struct ClickGoal {
+  std::uint64_t goal_id = 0;
+  std::uint64_t frame_id = 0;
+  core::Pixel pixel;
+  std::optional<double> heading_rad;  ///< final heading in the clicked frame's base frame
+};
+
+struct GoalResult {
+  bool accepted = false;
+  core::Refusal refusal = core::Refusal::none;
+  std::string message;
+  core::Pose2D goal_odom;  ///< valid when accepted
+};
+
+struct NavStatusInfo {
+  std::uint64_t goal_id = 0;
+  NavState state = NavState::idle;
+  std::string reason;
+  core::Pose2D goal_odom;
+  double distance_left_m = 0.0;
+};
+
+struct VelocityCommand {
+  double v_mps = 0.0;
+  double w_radps = 0.0;
+};
+
+struct ControllerConfig {
+  std::string navigator_ini;    ///< MRPT config (resources/nav/reactive.ini)
+  std::string ptg_cache_dir;    ///< empty = a temp dir per configuration
+  double stale_frame_s = 2.0;   ///< older frames are refused as stale_frame
+  double goal_tolerance_m = 0.01;
+  double heading_tolerance_rad = 0.02;
+  double lidar_stale_s = 0.5;   ///< no scan for this long: stop, reason "lidar stale"
+  bool use_scan_matching = true;
+};
+
+class Controller {
+ public:
+  /// Throws core::ConfigError (file + key) for a bad navigator configuration.
+  Controller(const agent::Clock& clock, core::RobotConfig robot, ControllerConfig config);
+  ~Controller();
+  Controller(const Controller&) = delete;
+  Controller& operator=(const Controller&) = delete;
+
+  // ----- sensor input (from the driver) -----
+  void onOdometry(const agent::OdometrySample& odom);
+  void onScan(const agent::LidarScan& scan);
+  /// Remembers the frame (id, stamp, joints) so clicks on it can be projected with the
+  /// pose at its capture time (pose history).
+  void onFrame(const agent::CameraFrame& frame);
+
+  // ----- operator input -----
+  /// Projects and checks the click; on success starts navigating at once (the next tick()
+  /// call, made by the caller right away, gives the first command).
+  GoalResult submitClick(const ClickGoal& goal);
+  /// A goal already on the floor (odometry frame), for tests and tools.
+  GoalResult submitGoalOdom(std::uint64_t goal_id, const core::Pose2D& goal_odom,
+                            bool keep_heading);
+  void cancel();   ///< -> cancelled, robot stopped
+  void suspend(const std::string& reason);  ///< -> suspended (link loss), robot stopped
+  void resume();   ///< suspended -> navigating
+
+  // ----- periodic -----
+  /// One control cycle: localize, navigate. Returns the command to send (zero when idle,
+  /// stopped or in error). Never throws.
+  VelocityCommand tick();
+
+  // ----- state for display and logs -----
+  NavStatusInfo status() const;
+  std::vector<core::Pose2D> plannedPath() const;  ///< odometry frame; empty if none
+  core::Pose2D pose() const;                      ///< corrected odometry pose, now
+  std::optional<core::Pose2D> poseAt(double stamp_s) const;  ///< from the pose history
+  /// Called on every state change (same thread as the call that caused it).
+  void setStateCallback(std::function<void(const NavStatusInfo&)> callback);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace clickgo::nav

@@ -47,8 +47,29 @@ class CameraModel {
   /// @brief Point in the optical frame -> pixel; nullopt when Z <= 0.
   std::optional<Pixel> project(const Eigen::Vector3d& point_optical) const;
 
+  /// @brief Radius (normalized, undistorted) up to which the radial distortion is
+  /// monotonic, i.e. where eq. 2 is invertible; +inf when it is monotonic everywhere.
+  double maxValidRadius() const { return r_valid_; }
+  /// @brief True when an ideal normalized point lies where eq. 2 is invertible (its
+  /// distorted image is meaningful; beyond the fold the lens model folds back).
+  bool inValidRegion(const Eigen::Vector2d& normalized) const;
+  /// @brief Undistortion stops when re-distorting the estimate lands within this many
+  /// pixels of the input (default 1e-4 px, so results are always within 1e-3 px).
+  double undistortTolerancePx() const { return tol_px_; }
+  void setUndistortTolerancePx(double tol_px);
+  /// @brief Newton iterations used by the last undistort() call on this thread (for tests
+  /// and benchmarks).
+  static int lastIterations();
+
  private:
+  void precompute();
+
   CameraIntrinsics k_;
+  double r_valid_ = 0.0;   ///< max valid undistorted normalized radius
+  double r2_valid_ = 0.0;  ///< its square
+  double rd_max_ = 0.0;    ///< distorted radius at r_valid_ (no solution beyond it)
+  double tol_px_ = 1e-4;
+  double tol2_px_ = 1e-8;  ///< squared tolerance, px^2
 };
 
 }  // namespace clickgo::core

@@ -12,8 +12,8 @@ namespace clickgo::core {
 /// @brief A lidar scan expressed in the base frame the click is projected in.
 struct LidarView {
   Eigen::Vector2d origin_m = Eigen::Vector2d::Zero();  ///< sensor position, base frame
-  std::vector<double> angles_rad;  ///< beam directions in the base frame
-  std::vector<double> ranges_m;    ///< NaN or <= 0 = no return
+  std::vector<double> angles_rad;                      ///< beam directions in the base frame
+  std::vector<double> ranges_m;                        ///< NaN or <= 0 = no return
   double range_max_m = 6.0;
 };
 

@@ -28,6 +28,9 @@ enum class Refusal {
 std::string_view refusalCode(Refusal r);
 /// @brief Plain-language sentence for an operator ("That point is above the horizon").
 std::string_view refusalMessage(Refusal r);
+/// @brief The same sentence with the range limit written in, for beyond_range
+/// ("Too far: clicks must be within 6.0 m of the robot"); other codes as refusalMessage(r).
+std::string refusalMessage(Refusal r, double max_range_m);
 /// @brief Parses a code back; nullopt for an unknown string.
 std::optional<Refusal> refusalFromCode(std::string_view code);
 
@@ -56,14 +59,18 @@ class Projector {
   /// @param base_T_optical camera pose in the base frame (CameraRig::baseToOptical)
   /// @param max_range_m clicks farther than this (horizontal distance from the base origin)
   ///        are refused as beyond_range
-  Projector(const CameraModel& camera, const Eigen::Isometry3d& base_T_optical,
-            double max_range_m);
+  Projector(const CameraModel& camera, const Eigen::Isometry3d& base_T_optical, double max_range_m);
 
   FloorHit pixelToFloor(const Pixel& p) const;
   PixelHit floorToPixel(const Eigen::Vector2d& floor_m) const;
   /// @brief Projects a closed polygon (closed=true) or a polyline on the floor into the
   /// image, densified so that lens distortion bends straight edges correctly.
   PixelPolylines projectFloorPolyline(const Polygon2D& floor_m, bool closed) const;
+
+  /// @brief Near plane of the overlay clipping (optical z, metres).
+  static constexpr double kNearPlaneM = 0.05;
+  /// @brief Overlay edges are sampled at least this densely on the floor (metres).
+  static constexpr double kDensifyStepM = 0.02;
 
   const CameraModel& camera() const { return camera_; }
   const Eigen::Isometry3d& baseToOptical() const { return base_T_optical_; }

@@ -51,7 +51,8 @@ struct RobotConfig {
   LidarConfig lidar;
 
   CameraRig rig() const;
-  /// @brief Joints clamped to their limits; unknown names throw std::invalid_argument.
+  /// @brief The given joints clamped to their limits (a non-finite value becomes the
+  /// default); unknown names throw std::invalid_argument.
   JointValues clampJoints(const JointValues& joints_deg) const;
 };
 

@@ -27,8 +27,12 @@ Eigen::Vector2d transformPoint(const Pose2D& p, const Eigen::Vector2d& local);
 double wrapAngle(double angle_rad);
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double degToRad(double deg) { return deg * kPi / 180.0; }
-constexpr double radToDeg(double rad) { return rad * 180.0 / kPi; }
+constexpr double degToRad(double deg) {
+  return deg * kPi / 180.0;
+}
+constexpr double radToDeg(double rad) {
+  return rad * 180.0 / kPi;
+}
 
 /// @brief Joint values by joint name, in degrees.
 using JointValues = std::map<std::string, double>;

@@ -1,0 +1,16 @@
+# clickgo::core — the geometry core and configuration (pure C++: Eigen, yaml-cpp; no Qt/DDS).
+add_library(clickgo_core STATIC
+  src/types.cpp
+  src/camera_model.cpp
+  src/kinematics.cpp
+  src/camera_rig.cpp
+  src/projection.cpp
+  src/goal_check.cpp
+  src/yaml_reader.cpp
+  src/robot_config.cpp)
+add_library(clickgo::core ALIAS clickgo_core)
+target_include_directories(clickgo_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(clickgo_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE yaml-cpp clickgo_warnings)

@@ -1,0 +1,57 @@
+#pragma once
+/// @file yaml_reader.hpp
+/// @brief Internal helpers: typed, validated reads from yaml-cpp nodes that throw
+/// ConfigError naming the file and the dotted key.
+
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+#include <vector>
+
+#include "clickgo/core/robot_config.hpp"
+
+namespace clickgo::core::detail {
+
+/// @brief Reads one YAML file; refuses a missing/unreadable file, a syntax error (with
+/// line and column) and an empty document.
+YAML::Node loadYamlFile(const std::string& path);
+
+/// @brief A node plus the file and dotted key it came from.
+class Field {
+ public:
+  Field(std::string file, std::string key, YAML::Node node)
+      : file_(std::move(file)), key_(std::move(key)), node_(std::move(node)) {}
+
+  const std::string& file() const { return file_; }
+  const std::string& key() const { return key_; }
+  const YAML::Node& node() const { return node_; }
+  bool present() const { return node_.IsDefined() && !node_.IsNull(); }
+
+  /// @brief The child `name` (a map entry); throws "missing key" when absent.
+  Field required(const std::string& name) const;
+  /// @brief The child `name` or an absent field.
+  Field optional(const std::string& name) const;
+  /// @brief Element i of a sequence.
+  Field at(size_t i) const;
+
+  void expectMap() const;
+  void expectSequence() const;
+  size_t size() const { return node_.size(); }
+  std::vector<std::string> mapKeys() const;
+
+  double asDouble() const;  ///< finite number
+  int asInt() const;        ///< integer
+  std::string asString() const;
+
+  [[noreturn]] void fail(const std::string& what) const;
+
+ private:
+  std::string file_;
+  std::string key_;
+  YAML::Node node_;
+};
+
+/// @brief Root of a file, which must be a map.
+Field rootOf(const std::string& path);
+
+}  // namespace clickgo::core::detail

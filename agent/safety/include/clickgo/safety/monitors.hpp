@@ -1,0 +1,134 @@
+#pragma once
+/// @file monitors.hpp
+/// @brief Time-based safety monitors, all on the injected clock's seconds: the command
+/// watchdog, the sensor staleness monitor, the link monitor and the replay guard.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace clickgo::safety {
+
+/// Tolerance of the timeout comparisons (sums of clock steps are not exact).
+constexpr double kTimeEpsilon_s = 1e-9;
+
+/// @brief No command for timeout_s -> expired (the robot must stop).
+class CommandWatchdog {
+ public:
+  explicit CommandWatchdog(double timeout_s = 0.3) : timeout_s_(timeout_s) {}
+  /// @brief A command arrived at now_s.
+  void feed(double now_s) { last_s_ = now_s; }
+  /// @brief Forget the last command (expired until the next feed).
+  void clear() { last_s_.reset(); }
+  /// @brief True when no command was fed, or the last is timeout_s old or older.
+  bool expired(double now_s) const { return !last_s_ || now_s - *last_s_ >= timeout_s_ - kTimeEpsilon_s; }
+  std::optional<double> lastFeed() const { return last_s_; }
+  double timeout() const { return timeout_s_; }
+
+ private:
+  double timeout_s_;
+  std::optional<double> last_s_;
+};
+
+/// @brief A sensor stream that must keep arriving (lidar: 0.5 s).
+class StalenessMonitor {
+ public:
+  explicit StalenessMonitor(double timeout_s = 0.5) : timeout_s_(timeout_s) {}
+  void onSample(double now_s) { last_s_ = now_s; }
+  /// @brief Stale when nothing arrived yet or the last sample is timeout_s old.
+  bool stale(double now_s) const { return !last_s_ || now_s - *last_s_ >= timeout_s_ - kTimeEpsilon_s; }
+  std::optional<double> lastSample() const { return last_s_; }
+
+ private:
+  double timeout_s_;
+  std::optional<double> last_s_;
+};
+
+enum class LinkState { never, up, lost };
+/// @brief "never", "up", "lost".
+const char* linkStateName(LinkState s);
+
+/// @brief The console link. Up when a console heartbeat arrives; lost when heartbeats stop
+/// for heartbeat_timeout_s (0.4 s, so loss is declared within 0.5 s even at a 20 Hz check),
+/// or at once when the console's command writer loses liveliness or the console's
+/// heartbeat writer is unmatched (participant gone).
+class LinkMonitor {
+ public:
+  explicit LinkMonitor(double heartbeat_timeout_s = 0.4) : timeout_s_(heartbeat_timeout_s) {}
+
+  /// @brief A heartbeat from the console arrived at now_s.
+  void onHeartbeat(double now_s);
+  /// @brief The console's writer lost liveliness (alive=false) or regained it.
+  void onLiveliness(bool alive, double now_s);
+  /// @brief Number of console heartbeat writers matched changed.
+  void onMatched(int matched_writers, double now_s);
+  /// @brief Evaluates the timeout; returns the state now.
+  LinkState update(double now_s);
+
+  LinkState state() const { return state_; }
+  /// @brief Injected-clock time of the last transition to up (the last reconnect).
+  std::optional<double> upSince() const { return up_since_s_; }
+  /// @brief Why the link was last declared lost ("heartbeat timeout", ...).
+  const std::string& lostReason() const { return lost_reason_; }
+  /// @brief Increments on every transition up (0 before the first).
+  std::uint64_t connectCount() const { return connects_; }
+
+ private:
+  void setLost(const std::string& reason);
+  double timeout_s_;
+  LinkState state_ = LinkState::never;
+  std::optional<double> last_heartbeat_s_;
+  std::optional<double> up_since_s_;
+  std::string lost_reason_;
+  std::uint64_t connects_ = 0;
+};
+
+/// @brief Clock offset of the console relative to this host (console - local, seconds),
+/// from NTP-style heartbeat echoes, or from one-way stamps until an echo arrives.
+class ClockOffsetEstimator {
+ public:
+  /// @brief A console heartbeat sent at sender_send_s (console clock) arrived at
+  /// local_receive_s (local wall clock). One-way estimate, used until echoes arrive.
+  void onOneWay(double sender_send_s, double local_receive_s);
+  /// @brief NTP sample: t1 local send, t2 console receive, t3 console send, t4 local receive.
+  void onEcho(double t1, double t2, double t3, double t4);
+  /// @brief console clock - local clock; nullopt before any sample.
+  std::optional<double> offset() const;
+  /// @brief Round-trip time of the best (shortest) recent echo; nullopt before one.
+  std::optional<double> rtt() const { return rtt_s_; }
+  void reset();
+
+ private:
+  std::optional<double> one_way_;
+  std::optional<double> ntp_;
+  std::optional<double> rtt_s_;
+};
+
+/// @brief Verdict on an incoming command.
+enum class Admission { accepted, duplicate, before_reconnect, stale, no_link };
+/// @brief "accepted", "duplicate", "before_reconnect", "stale", "no_link".
+const char* admissionName(Admission a);
+
+/// @brief Never replays commands: drops commands sent before the last reconnect (their
+/// stamps are older than the first heartbeat after it, both on the sender's clock), commands
+/// older than max_age_s on the sender's clock corrected by the offset, and repeated or
+/// out-of-order sequence numbers.
+class ReplayGuard {
+ public:
+  explicit ReplayGuard(double max_age_s = 0.5) : max_age_s_(max_age_s) {}
+  /// @brief The link came up again; sender_stamp_s is the send stamp of the heartbeat that
+  /// brought it up. Sequence numbers restart being tracked.
+  void onReconnect(double sender_stamp_s);
+  /// @brief Checks a command (sender stamp, sender seq) against local_now_s (local wall
+  /// clock) with the offset (sender - local). A missing offset skips the age test.
+  Admission admit(double sender_stamp_s, std::uint64_t seq, double local_now_s,
+                  std::optional<double> offset_s);
+
+ private:
+  double max_age_s_;
+  std::optional<double> reconnect_stamp_s_;
+  std::optional<std::uint64_t> last_seq_;
+  double last_stamp_s_ = 0.0;
+};
+
+}  // namespace clickgo::safety

@@ -1,0 +1,262 @@
+#include "clickgo/safety/velocity_governor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace clickgo::safety {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Pose after moving for time t at constant (v, w) from the origin.
+core::Pose2D arcPose(double v_mps, double w_radps, double t_s) {
+  core::Pose2D p;
+  const double th = w_radps * t_s;
+  if (std::abs(w_radps) < 1e-9) {
+    p.x_m = v_mps * t_s;
+  } else {
+    p.x_m = v_mps / w_radps * std::sin(th);
+    p.y_m = v_mps / w_radps * (1.0 - std::cos(th));
+  }
+  p.yaw_rad = th;
+  return p;
+}
+
+double slew(double target, double last, double max_delta) {
+  // Braking (towards zero, same sign or crossing) is immediate up to zero; speeding up is
+  // limited to max_delta from the last output.
+  if (target * last < 0.0) {
+    last = 0.0;  // reversing: stop first (immediate), then accelerate the other way
+  }
+  if (std::abs(target) <= std::abs(last)) {
+    return target;
+  }
+  const double step = std::clamp(target - last, -max_delta, max_delta);
+  return last + step;
+}
+
+}  // namespace
+
+const char* limitName(Limit l) {
+  switch (l) {
+    case Limit::none:
+      return "none";
+    case Limit::invalid:
+      return "invalid";
+    case Limit::speed:
+      return "speed";
+    case Limit::accel:
+      return "accel";
+    case Limit::slow_zone:
+      return "slow_zone";
+    case Limit::obstacle:
+      return "obstacle";
+  }
+  return "none";
+}
+
+GovernorConfig governorConfigFor(const core::RobotConfig& robot) {
+  GovernorConfig c;
+  c.max_speed_mps = robot.max_speed_mps;
+  c.max_turn_rate_radps = core::degToRad(robot.max_turn_rate_dps);
+  c.max_accel_mps2 = robot.max_accel_mps2;
+  return c;
+}
+
+bool pointInPolygon(const core::Polygon2D& polygon, const Eigen::Vector2d& point) {
+  bool inside = false;
+  const std::size_t n = polygon.size();
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    const auto& a = polygon[i];
+    const auto& b = polygon[j];
+    if ((a.y() > point.y()) != (b.y() > point.y())) {
+      const double x = (b.x() - a.x()) * (point.y() - a.y()) / (b.y() - a.y()) + a.x();
+      if (point.x() < x) {
+        inside = !inside;
+      }
+    }
+  }
+  return inside;
+}
+
+VelocityGovernor::VelocityGovernor(core::Polygon2D footprint_m, GovernorConfig config)
+    : footprint_m_(std::move(footprint_m)), config_(config) {
+  if (config_.max_turn_accel_radps2 <= 0.0) {
+    config_.max_turn_accel_radps2 = 2.0 * config_.max_turn_rate_radps;
+  }
+  for (const auto& p : footprint_m_) {
+    footprint_radius_m_ = std::max(footprint_radius_m_, p.norm());
+  }
+}
+
+void VelocityGovernor::setObstaclePoints(std::vector<Eigen::Vector2d> points_m) {
+  points_m_.clear();
+  points_m_.reserve(points_m.size());
+  for (const auto& p : points_m) {
+    if (p.allFinite() && !pointInPolygon(footprint_m_, p)) {
+      points_m_.push_back(p);
+    }
+  }
+}
+
+void VelocityGovernor::setScan(const agent::LidarScan& scan) {
+  std::vector<Eigen::Vector2d> pts;
+  pts.reserve(scan.ranges_m.size());
+  for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
+    const double r = scan.ranges_m[i];
+    if (!std::isfinite(r) || r <= 0.0 || r >= scan.range_max_m) {
+      continue;
+    }
+    const double a = scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
+    pts.push_back(core::transformPoint(scan.sensor_pose, {r * std::cos(a), r * std::sin(a)}));
+  }
+  setObstaclePoints(std::move(pts));
+}
+
+void VelocityGovernor::clearObstacles() { points_m_.clear(); }
+
+void VelocityGovernor::reset() {
+  last_v_mps_ = 0.0;
+  last_w_radps_ = 0.0;
+  last_time_s_.reset();
+}
+
+bool VelocityGovernor::hitsAt(const core::Pose2D& pose,
+                              const std::vector<Eigen::Vector2d>& pts) const {
+  const core::Pose2D inv = core::inverse(pose);
+  for (const auto& q : pts) {
+    if (pointInPolygon(footprint_m_, core::transformPoint(inv, q))) {
+      return true;
+    }
+  }
+  return false;
+}
+
+double VelocityGovernor::freeDistance(double v_mps, double w_radps, double look_ahead_m) const {
+  if (std::abs(v_mps) < 1e-9 || points_m_.empty()) {
+    return kInf;
+  }
+  // Only points the footprint can reach within the look-ahead matter.
+  const double reach = look_ahead_m + footprint_radius_m_;
+  std::vector<Eigen::Vector2d> near;
+  for (const auto& q : points_m_) {
+    if (q.norm() <= reach) {
+      near.push_back(q);
+    }
+  }
+  if (near.empty()) {
+    return kInf;
+  }
+  const double speed = std::abs(v_mps);
+  double step = config_.step_m;
+  if (std::abs(w_radps) > 1e-9) {
+    step = std::min(step, speed / std::abs(w_radps) * core::degToRad(3.0));
+  }
+  step = std::max(step, 1e-3);
+  for (double d = step; d <= look_ahead_m + 1e-12; d += step) {
+    if (hitsAt(arcPose(v_mps, w_radps, d / speed), near)) {
+      return d - step;  // last free sample
+    }
+  }
+  return kInf;
+}
+
+bool VelocityGovernor::rotationBlocked(double angle_rad) const {
+  if (points_m_.empty() || angle_rad == 0.0) {
+    return false;
+  }
+  std::vector<Eigen::Vector2d> near;
+  for (const auto& q : points_m_) {
+    if (q.norm() <= footprint_radius_m_ + 1e-6) {
+      near.push_back(q);
+    }
+  }
+  if (near.empty()) {
+    return false;
+  }
+  const double step = core::degToRad(1.0);
+  const double n = std::ceil(std::abs(angle_rad) / step);
+  for (int i = 1; i <= static_cast<int>(n); ++i) {
+    core::Pose2D p;
+    p.yaw_rad = angle_rad * i / n;
+    if (hitsAt(p, near)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+GovernedCommand VelocityGovernor::govern(double v_mps, double w_radps, double now_s) {
+  GovernedCommand out;
+  out.free_distance_m = kInf;
+  double dt = config_.max_dt_s;
+  if (last_time_s_ && std::isfinite(now_s)) {
+    dt = std::clamp(now_s - *last_time_s_, 0.0, config_.max_dt_s);
+  }
+  if (std::isfinite(now_s)) {
+    last_time_s_ = now_s;
+  }
+  if (!std::isfinite(v_mps) || !std::isfinite(w_radps)) {
+    out.limit = Limit::invalid;
+    last_v_mps_ = 0.0;
+    last_w_radps_ = 0.0;
+    return out;
+  }
+  Limit limit = Limit::none;
+  auto raise = [&limit](Limit l) { limit = std::max(limit, l); };
+
+  // 1. Robot limits.
+  double v = std::clamp(v_mps, -config_.max_speed_mps, config_.max_speed_mps);
+  double w = std::clamp(w_radps, -config_.max_turn_rate_radps, config_.max_turn_rate_radps);
+  if (v != v_mps || w != w_radps) {
+    raise(Limit::speed);
+  }
+
+  // 2. Obstacles along the arc (forward or behind, following the sign of v).
+  if (std::abs(v) > 1e-9) {
+    const double brake = std::max(config_.max_accel_mps2, 1e-3);
+    const double look = config_.slow_zone_m + config_.stop_margin_m +
+                        config_.max_speed_mps * config_.max_speed_mps / (2.0 * brake) + 0.05;
+    const double free = freeDistance(v, w, look);
+    out.free_distance_m = free;
+    if (std::isfinite(free)) {
+      const double room = free - config_.stop_margin_m;
+      double cap = room <= 0.0 ? 0.0 : config_.max_speed_mps * std::min(1.0, room / config_.slow_zone_m);
+      cap = std::min(cap, room <= 0.0 ? 0.0 : std::sqrt(2.0 * brake * room));
+      if (cap < config_.min_speed_mps) {
+        // Stopped: keep the turn only if rotating in place stays clear.
+        v = 0.0;
+        raise(Limit::obstacle);
+      } else if (std::abs(v) > cap) {
+        const double scale = cap / std::abs(v);
+        v *= scale;
+        w *= scale;  // keep the arc's curvature
+        raise(Limit::slow_zone);
+      }
+    }
+  }
+  if (std::abs(v) <= 1e-9 && std::abs(w) > 1e-9) {
+    const double look = std::max(config_.turn_check_rad,
+                                 w * w / (2.0 * config_.max_turn_accel_radps2));
+    if (rotationBlocked(std::copysign(look, w))) {
+      w = 0.0;
+      raise(Limit::obstacle);
+    }
+  }
+
+  // 3. Acceleration limits (braking is never delayed).
+  const double v_slewed = slew(v, last_v_mps_, config_.max_accel_mps2 * dt);
+  const double w_slewed = slew(w, last_w_radps_, config_.max_turn_accel_radps2 * dt);
+  if (v_slewed != v || w_slewed != w) {
+    raise(Limit::accel);
+  }
+  out.v_mps = v_slewed;
+  out.w_radps = w_slewed;
+  out.limit = limit;
+  last_v_mps_ = out.v_mps;
+  last_w_radps_ = out.w_radps;
+  return out;
+}
+
+}  // namespace clickgo::safety

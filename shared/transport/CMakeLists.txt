@@ -1,0 +1,14 @@
+# clickgo::transport — typed publish/subscribe over Fast DDS (SPEC §5). Fast DDS and the
+# generated types stay PRIVATE: the public headers only need clickgo::core.
+add_library(clickgo_transport STATIC
+  src/convert.cpp
+  src/node.cpp
+  src/qos.cpp
+  src/shutdown.cpp)
+add_library(clickgo::transport ALIAS clickgo_transport)
+target_include_directories(clickgo_transport
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(clickgo_transport
+  PUBLIC clickgo::core
+  PRIVATE clickgo_idl spdlog::spdlog Threads::Threads clickgo_warnings)

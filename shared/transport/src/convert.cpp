@@ -1,0 +1,454 @@
+/// @file convert.cpp
+/// @brief core <-> IDL conversions, field by field, and the size limits (see convert.hpp).
+
+#include "convert.hpp"
+
+#include <cstdint>
+#include <utility>
+
+namespace clickgo::transport::detail {
+
+namespace {
+
+namespace m = ::clickgo::msg;
+
+m::Pose2D toIdl(const core::Pose2D& p) {
+  m::Pose2D out;
+  out.x_m(p.x_m);
+  out.y_m(p.y_m);
+  out.yaw_rad(p.yaw_rad);
+  return out;
+}
+
+core::Pose2D fromIdl(const m::Pose2D& p) { return core::Pose2D{p.x_m(), p.y_m(), p.yaw_rad()}; }
+
+std::vector<m::JointValue> toIdl(const core::JointValues& joints) {
+  std::vector<m::JointValue> out;
+  out.reserve(joints.size());
+  for (const auto& [name, value] : joints) {
+    m::JointValue j;
+    j.name(name);
+    j.value_deg(value);
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
+core::JointValues fromIdl(const std::vector<m::JointValue>& joints) {
+  core::JointValues out;
+  for (const auto& j : joints) {
+    out[j.name()] = j.value_deg();
+  }
+  return out;
+}
+
+/// Fails with a reason when a size exceeds its limit.
+class LimitCheck {
+ public:
+  explicit LimitCheck(std::string* why) : why_(why) {}
+  LimitCheck& size(const char* field, std::size_t n, std::size_t max) {
+    if (ok_ && n > max) {
+      ok_ = false;
+      if (why_ != nullptr) {
+        *why_ = std::string(field) + " has " + std::to_string(n) + " elements (limit " +
+                std::to_string(max) + ")";
+      }
+    }
+    return *this;
+  }
+  LimitCheck& text(const char* field, const std::string& s) {
+    return size(field, s.size(), Limits::kMaxStringBytes);
+  }
+  LimitCheck& joints(const char* field, const std::vector<m::JointValue>& joints) {
+    size(field, joints.size(), Limits::kMaxListItems);
+    for (const auto& j : joints) {
+      text(field, j.name());
+    }
+    return *this;
+  }
+  bool ok() const { return ok_; }
+
+ private:
+  std::string* why_;
+  bool ok_ = true;
+};
+
+}  // namespace
+
+// --- clickgo/robots -------------------------------------------------------------------------
+
+void toIdl(const RobotAnnouncement& in, m::RobotAnnouncement* out) {
+  out->robot_id(in.robot_id);
+  out->name(in.name);
+  out->model(in.model);
+  out->capabilities(in.capabilities);
+}
+
+void fromIdl(const m::RobotAnnouncement& in, RobotAnnouncement* out) {
+  out->robot_id = in.robot_id();
+  out->name = in.name();
+  out->model = in.model();
+  out->capabilities = in.capabilities();
+}
+
+bool withinLimits(const m::RobotAnnouncement& in, std::string* why) {
+  LimitCheck c(why);
+  c.size("robot_id", in.robot_id().size(), Limits::kMaxRobotIdBytes)
+      .text("name", in.name())
+      .text("model", in.model())
+      .size("capabilities", in.capabilities().size(), Limits::kMaxListItems);
+  for (const auto& s : in.capabilities()) {
+    c.text("capabilities", s);
+  }
+  return c.ok();
+}
+
+// --- clickgo/video --------------------------------------------------------------------------
+
+void toIdl(const VideoFrame& in, m::VideoFrame* out) {
+  out->frame_id(in.frame_id);
+  out->stamp_s(in.stamp_s);
+  out->width_px(in.width_px);
+  out->height_px(in.height_px);
+  out->jpeg(in.jpeg);
+  out->joints_deg(toIdl(in.joints_deg));
+  out->odom_pose(toIdl(in.odom_pose));
+}
+
+void fromIdl(const m::VideoFrame& in, VideoFrame* out) {
+  out->frame_id = in.frame_id();
+  out->stamp_s = in.stamp_s();
+  out->width_px = in.width_px();
+  out->height_px = in.height_px();
+  out->jpeg = in.jpeg();
+  out->joints_deg = fromIdl(in.joints_deg());
+  out->odom_pose = fromIdl(in.odom_pose());
+}
+
+bool withinLimits(const m::VideoFrame& in, std::string* why) {
+  return LimitCheck(why)
+      .size("jpeg", in.jpeg().size(), Limits::kMaxJpegBytes)
+      .joints("joints_deg", in.joints_deg())
+      .ok();
+}
+
+// --- clickgo/robot_description --------------------------------------------------------------
+
+void toIdl(const RobotDescription& in, m::RobotDescription* out) {
+  const core::RobotConfig& r = in.robot;
+  out->robot_id(in.robot_id);
+  out->name(r.name);
+  std::vector<m::Point2D> footprint;
+  footprint.reserve(r.footprint_m.size());
+  for (const auto& v : r.footprint_m) {
+    m::Point2D p;
+    p.x_m(v.x());
+    p.y_m(v.y());
+    footprint.push_back(p);
+  }
+  out->footprint_m(std::move(footprint));
+  out->max_speed_mps(r.max_speed_mps);
+  out->max_turn_rate_dps(r.max_turn_rate_dps);
+  out->max_accel_mps2(r.max_accel_mps2);
+  m::CameraIntrinsics cam;
+  cam.camera_name(r.camera.camera_name);
+  cam.width_px(r.camera.width_px);
+  cam.height_px(r.camera.height_px);
+  cam.fx(r.camera.fx);
+  cam.fy(r.camera.fy);
+  cam.cx(r.camera.cx);
+  cam.cy(r.camera.cy);
+  cam.distortion(r.camera.distortion);
+  out->camera(std::move(cam));
+  std::vector<m::DhRow> chain;
+  chain.reserve(r.chain.size());
+  for (const auto& row : r.chain) {
+    m::DhRow d;
+    d.has_joint(row.joint.has_value());
+    d.joint(row.joint.value_or(""));
+    d.theta_deg(row.theta_deg);
+    d.d_m(row.d_m);
+    d.a_m(row.a_m);
+    d.alpha_deg(row.alpha_deg);
+    chain.push_back(std::move(d));
+  }
+  out->chain(std::move(chain));
+  out->optical_axes(r.optical_axes);
+  out->joints_deg(toIdl(r.joints_deg));
+  std::vector<m::JointLimit> limits;
+  for (const auto& [name, range] : r.joint_limits_deg) {
+    m::JointLimit l;
+    l.name(name);
+    l.min_deg(range.first);
+    l.max_deg(range.second);
+    limits.push_back(std::move(l));
+  }
+  out->joint_limits_deg(std::move(limits));
+  out->max_range_m(r.max_range_m);
+  m::LidarConfig lidar;
+  lidar.x_m(r.lidar.x_m);
+  lidar.y_m(r.lidar.y_m);
+  lidar.z_m(r.lidar.z_m);
+  lidar.yaw_deg(r.lidar.yaw_deg);
+  lidar.range_max_m(r.lidar.range_max_m);
+  lidar.beams(r.lidar.beams);
+  out->lidar(lidar);
+}
+
+void fromIdl(const m::RobotDescription& in, RobotDescription* out) {
+  core::RobotConfig& r = out->robot;
+  out->robot_id = in.robot_id();
+  r.name = in.name();
+  r.footprint_m.clear();
+  for (const auto& p : in.footprint_m()) {
+    r.footprint_m.emplace_back(p.x_m(), p.y_m());
+  }
+  r.max_speed_mps = in.max_speed_mps();
+  r.max_turn_rate_dps = in.max_turn_rate_dps();
+  r.max_accel_mps2 = in.max_accel_mps2();
+  r.calibration_file.clear();
+  const m::CameraIntrinsics& cam = in.camera();
+  r.camera.camera_name = cam.camera_name();
+  r.camera.width_px = cam.width_px();
+  r.camera.height_px = cam.height_px();
+  r.camera.fx = cam.fx();
+  r.camera.fy = cam.fy();
+  r.camera.cx = cam.cx();
+  r.camera.cy = cam.cy();
+  r.camera.distortion = cam.distortion();
+  r.chain.clear();
+  for (const auto& d : in.chain()) {
+    core::DhRow row;
+    if (d.has_joint()) {
+      row.joint = d.joint();
+    }
+    row.theta_deg = d.theta_deg();
+    row.d_m = d.d_m();
+    row.a_m = d.a_m();
+    row.alpha_deg = d.alpha_deg();
+    r.chain.push_back(row);
+  }
+  r.optical_axes = in.optical_axes();
+  r.joints_deg = fromIdl(in.joints_deg());
+  r.joint_limits_deg.clear();
+  for (const auto& l : in.joint_limits_deg()) {
+    r.joint_limits_deg[l.name()] = {l.min_deg(), l.max_deg()};
+  }
+  r.max_range_m = in.max_range_m();
+  const m::LidarConfig& lidar = in.lidar();
+  r.lidar.x_m = lidar.x_m();
+  r.lidar.y_m = lidar.y_m();
+  r.lidar.z_m = lidar.z_m();
+  r.lidar.yaw_deg = lidar.yaw_deg();
+  r.lidar.range_max_m = lidar.range_max_m();
+  r.lidar.beams = lidar.beams();
+}
+
+bool withinLimits(const m::RobotDescription& in, std::string* why) {
+  LimitCheck c(why);
+  c.text("robot_id", in.robot_id())
+      .text("name", in.name())
+      .size("footprint_m", in.footprint_m().size(), Limits::kMaxFootprintVertices)
+      .text("camera.camera_name", in.camera().camera_name())
+      .size("chain", in.chain().size(), Limits::kMaxListItems)
+      .joints("joints_deg", in.joints_deg())
+      .size("joint_limits_deg", in.joint_limits_deg().size(), Limits::kMaxListItems);
+  for (const auto& d : in.chain()) {
+    c.text("chain.joint", d.joint());
+  }
+  for (const auto& a : in.optical_axes()) {
+    c.text("optical_axes", a);
+  }
+  for (const auto& l : in.joint_limits_deg()) {
+    c.text("joint_limits_deg", l.name());
+  }
+  return c.ok();
+}
+
+// --- clickgo/odometry, clickgo/scan ---------------------------------------------------------
+
+void toIdl(const Odometry& in, m::Odometry* out) {
+  out->stamp_s(in.stamp_s);
+  out->pose(toIdl(in.pose));
+  out->v_mps(in.v_mps);
+  out->w_radps(in.w_radps);
+}
+
+void fromIdl(const m::Odometry& in, Odometry* out) {
+  out->stamp_s = in.stamp_s();
+  out->pose = fromIdl(in.pose());
+  out->v_mps = in.v_mps();
+  out->w_radps = in.w_radps();
+}
+
+bool withinLimits(const m::Odometry& /*in*/, std::string* /*why*/) { return true; }
+
+void toIdl(const Scan& in, m::Scan* out) {
+  out->stamp_s(in.stamp_s);
+  out->angles_rad(in.angles_rad);
+  out->ranges_m(in.ranges_m);
+  out->range_max_m(in.range_max_m);
+  out->sensor_pose(toIdl(in.sensor_pose));
+  out->odom_pose(toIdl(in.odom_pose));
+}
+
+void fromIdl(const m::Scan& in, Scan* out) {
+  out->stamp_s = in.stamp_s();
+  out->angles_rad = in.angles_rad();
+  out->ranges_m = in.ranges_m();
+  out->range_max_m = in.range_max_m();
+  out->sensor_pose = fromIdl(in.sensor_pose());
+  out->odom_pose = fromIdl(in.odom_pose());
+}
+
+bool withinLimits(const m::Scan& in, std::string* why) {
+  return LimitCheck(why)
+      .size("angles_rad", in.angles_rad().size(), Limits::kMaxBeams)
+      .size("ranges_m", in.ranges_m().size(), Limits::kMaxBeams)
+      .ok();
+}
+
+// --- clickgo/nav_status, clickgo/path -------------------------------------------------------
+
+void toIdl(const NavStatus& in, m::NavStatus* out) {
+  out->stamp_s(in.stamp_s);
+  out->goal_id(in.goal_id);
+  out->state(in.state);
+  out->reason(in.reason);
+  out->refusal(in.refusal);
+  out->goal(toIdl(in.goal));
+  out->distance_left_m(in.distance_left_m);
+  out->mode(in.mode);
+}
+
+void fromIdl(const m::NavStatus& in, NavStatus* out) {
+  out->stamp_s = in.stamp_s();
+  out->goal_id = in.goal_id();
+  out->state = in.state();
+  out->reason = in.reason();
+  out->refusal = in.refusal();
+  out->goal = fromIdl(in.goal());
+  out->distance_left_m = in.distance_left_m();
+  out->mode = in.mode();
+}
+
+bool withinLimits(const m::NavStatus& in, std::string* why) {
+  return LimitCheck(why)
+      .text("state", in.state())
+      .text("reason", in.reason())
+      .text("refusal", in.refusal())
+      .text("mode", in.mode())
+      .ok();
+}
+
+void toIdl(const Path& in, m::Path* out) {
+  out->stamp_s(in.stamp_s);
+  out->goal_id(in.goal_id);
+  std::vector<m::Pose2D> poses;
+  poses.reserve(in.poses.size());
+  for (const auto& p : in.poses) {
+    poses.push_back(toIdl(p));
+  }
+  out->poses(std::move(poses));
+}
+
+void fromIdl(const m::Path& in, Path* out) {
+  out->stamp_s = in.stamp_s();
+  out->goal_id = in.goal_id();
+  out->poses.clear();
+  out->poses.reserve(in.poses().size());
+  for (const auto& p : in.poses()) {
+    out->poses.push_back(fromIdl(p));
+  }
+}
+
+bool withinLimits(const m::Path& in, std::string* why) {
+  return LimitCheck(why).size("poses", in.poses().size(), Limits::kMaxPathPoses).ok();
+}
+
+// --- commands -------------------------------------------------------------------------------
+
+void toIdl(const CmdVelocity& in, m::CmdVelocity* out) {
+  out->stamp_s(in.stamp_s);
+  out->seq(in.seq);
+  out->v_mps(in.v_mps);
+  out->w_radps(in.w_radps);
+  out->deadman(in.deadman);
+}
+
+void fromIdl(const m::CmdVelocity& in, CmdVelocity* out) {
+  out->stamp_s = in.stamp_s();
+  out->seq = in.seq();
+  out->v_mps = in.v_mps();
+  out->w_radps = in.w_radps();
+  out->deadman = in.deadman();
+}
+
+bool withinLimits(const m::CmdVelocity& /*in*/, std::string* /*why*/) { return true; }
+
+void toIdl(const CmdGoal& in, m::CmdGoal* out) {
+  out->stamp_s(in.stamp_s);
+  out->goal_id(in.goal_id);
+  out->frame_id(in.frame_id);
+  out->u_px(in.u_px);
+  out->v_px(in.v_px);
+  out->has_heading(in.has_heading);
+  out->heading_rad(in.heading_rad);
+}
+
+void fromIdl(const m::CmdGoal& in, CmdGoal* out) {
+  out->stamp_s = in.stamp_s();
+  out->goal_id = in.goal_id();
+  out->frame_id = in.frame_id();
+  out->u_px = in.u_px();
+  out->v_px = in.v_px();
+  out->has_heading = in.has_heading();
+  out->heading_rad = in.heading_rad();
+}
+
+bool withinLimits(const m::CmdGoal& /*in*/, std::string* /*why*/) { return true; }
+
+void toIdl(const CmdControl& in, m::CmdControl* out) {
+  out->stamp_s(in.stamp_s);
+  out->seq(in.seq);
+  out->command(static_cast<std::uint8_t>(in.command));
+  out->mode(in.mode);
+  out->joints_deg(toIdl(in.joints_deg));
+}
+
+void fromIdl(const m::CmdControl& in, CmdControl* out) {
+  out->stamp_s = in.stamp_s();
+  out->seq = in.seq();
+  // Unknown command values are delivered as they are; the agent refuses them.
+  out->command = static_cast<CmdControl::Command>(in.command());
+  out->mode = in.mode();
+  out->joints_deg = fromIdl(in.joints_deg());
+}
+
+bool withinLimits(const m::CmdControl& in, std::string* why) {
+  return LimitCheck(why).text("mode", in.mode()).joints("joints_deg", in.joints_deg()).ok();
+}
+
+void toIdl(const Heartbeat& in, m::Heartbeat* out) {
+  out->sender_id(in.sender_id);
+  out->seq(in.seq);
+  out->send_stamp_s(in.send_stamp_s);
+  out->echo_seq(in.echo_seq);
+  out->echo_send_stamp_s(in.echo_send_stamp_s);
+  out->echo_receive_stamp_s(in.echo_receive_stamp_s);
+}
+
+void fromIdl(const m::Heartbeat& in, Heartbeat* out) {
+  out->sender_id = in.sender_id();
+  out->seq = in.seq();
+  out->send_stamp_s = in.send_stamp_s();
+  out->echo_seq = in.echo_seq();
+  out->echo_send_stamp_s = in.echo_send_stamp_s();
+  out->echo_receive_stamp_s = in.echo_receive_stamp_s();
+}
+
+bool withinLimits(const m::Heartbeat& in, std::string* why) {
+  return LimitCheck(why).text("sender_id", in.sender_id()).ok();
+}
+
+}  // namespace clickgo::transport::detail

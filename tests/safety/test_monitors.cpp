@@ -93,12 +93,11 @@ TEST(ReplayGuard, DropsStaleCommandsUsingTheOffset) {
   ReplayGuard g(0.5);
   // Sender clock 100 s ahead of ours.
   EXPECT_EQ(g.admit(110.0, 1, 10.1, 100.0), Admission::accepted);
-  EXPECT_EQ(g.admit(110.2, 2, 10.8, 100.0), Admission::stale);   // 0.6 s old
-  EXPECT_EQ(g.admit(110.5, 3, 10.9, 100.0), Admission::accepted); // 0.4 s old
+  EXPECT_EQ(g.admit(110.2, 2, 10.8, 100.0), Admission::stale);     // 0.6 s old
+  EXPECT_EQ(g.admit(110.5, 3, 10.9, 100.0), Admission::accepted);  // 0.4 s old
   // Without an offset the age test is skipped.
   EXPECT_EQ(g.admit(111.0, 4, 50.0, std::nullopt), Admission::accepted);
-  EXPECT_EQ(g.admit(std::numeric_limits<double>::quiet_NaN(), 5, 50.0, 100.0),
-            Admission::stale);
+  EXPECT_EQ(g.admit(std::numeric_limits<double>::quiet_NaN(), 5, 50.0, 100.0), Admission::stale);
 }
 
 TEST(ReplayGuard, DropsRepeatedSequenceNumbers) {

@@ -11,8 +11,8 @@ namespace {
 
 class SupervisorTest : public ::testing::Test {
  protected:
-  static constexpr double kWallOffset = 1000.0;   // local wall clock - injected clock
-  static constexpr double kConsoleOffset = 7.0;   // console clock - local wall clock
+  static constexpr double kWallOffset = 1000.0;  // local wall clock - injected clock
+  static constexpr double kConsoleOffset = 7.0;  // console clock - local wall clock
 
   SupervisorTest()
       : clock_(0.0), wall_(kWallOffset), sup_(clock_, wall_, test::footprint(), makeConfig()) {}
@@ -48,9 +48,8 @@ class SupervisorTest : public ::testing::Test {
 
   bool hasEvent(const std::vector<SafetyEvent>& events, SafetyEvent::Kind kind,
                 const std::string& value) {
-    return std::any_of(events.begin(), events.end(), [&](const SafetyEvent& e) {
-      return e.kind == kind && e.value == value;
-    });
+    return std::any_of(events.begin(), events.end(),
+                       [&](const SafetyEvent& e) { return e.kind == kind && e.value == value; });
   }
 
   agent::ManualClock clock_;

@@ -40,7 +40,9 @@ void Supervisor::onHeartbeatEcho(double t1, double t2, double t3, double t4) {
   offset_.onEcho(t1, t2, t3, t4);
 }
 
-void Supervisor::onLiveliness(bool alive) { link_.onLiveliness(alive, clock_.now_s()); }
+void Supervisor::onLiveliness(bool alive) {
+  link_.onLiveliness(alive, clock_.now_s());
+}
 
 void Supervisor::onHeartbeatMatched(int matched_writers) {
   link_.onMatched(matched_writers, clock_.now_s());

@@ -114,7 +114,9 @@ void VelocityGovernor::setScan(const agent::LidarScan& scan) {
   setObstaclePoints(std::move(pts));
 }
 
-void VelocityGovernor::clearObstacles() { points_m_.clear(); }
+void VelocityGovernor::clearObstacles() {
+  points_m_.clear();
+}
 
 void VelocityGovernor::reset() {
   last_v_mps_ = 0.0;
@@ -222,7 +224,8 @@ GovernedCommand VelocityGovernor::govern(double v_mps, double w_radps, double no
     out.free_distance_m = free;
     if (std::isfinite(free)) {
       const double room = free - config_.stop_margin_m;
-      double cap = room <= 0.0 ? 0.0 : config_.max_speed_mps * std::min(1.0, room / config_.slow_zone_m);
+      double cap =
+          room <= 0.0 ? 0.0 : config_.max_speed_mps * std::min(1.0, room / config_.slow_zone_m);
       cap = std::min(cap, room <= 0.0 ? 0.0 : std::sqrt(2.0 * brake * room));
       if (cap < config_.min_speed_mps) {
         // Stopped: keep the turn only if rotating in place stays clear.
@@ -237,8 +240,8 @@ GovernedCommand VelocityGovernor::govern(double v_mps, double w_radps, double no
     }
   }
   if (std::abs(v) <= 1e-9 && std::abs(w) > 1e-9) {
-    const double look = std::max(config_.turn_check_rad,
-                                 w * w / (2.0 * config_.max_turn_accel_radps2));
+    const double look =
+        std::max(config_.turn_check_rad, w * w / (2.0 * config_.max_turn_accel_radps2));
     if (rotationBlocked(std::copysign(look, w))) {
       w = 0.0;
       raise(Limit::obstacle);

@@ -21,7 +21,9 @@ class CommandWatchdog {
   /// @brief Forget the last command (expired until the next feed).
   void clear() { last_s_.reset(); }
   /// @brief True when no command was fed, or the last is timeout_s old or older.
-  bool expired(double now_s) const { return !last_s_ || now_s - *last_s_ >= timeout_s_ - kTimeEpsilon_s; }
+  bool expired(double now_s) const {
+    return !last_s_ || now_s - *last_s_ >= timeout_s_ - kTimeEpsilon_s;
+  }
   std::optional<double> lastFeed() const { return last_s_; }
   double timeout() const { return timeout_s_; }
 
@@ -36,7 +38,9 @@ class StalenessMonitor {
   explicit StalenessMonitor(double timeout_s = 0.5) : timeout_s_(timeout_s) {}
   void onSample(double now_s) { last_s_ = now_s; }
   /// @brief Stale when nothing arrived yet or the last sample is timeout_s old.
-  bool stale(double now_s) const { return !last_s_ || now_s - *last_s_ >= timeout_s_ - kTimeEpsilon_s; }
+  bool stale(double now_s) const {
+    return !last_s_ || now_s - *last_s_ >= timeout_s_ - kTimeEpsilon_s;
+  }
   std::optional<double> lastSample() const { return last_s_; }
 
  private:

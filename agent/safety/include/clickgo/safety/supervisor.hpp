@@ -58,10 +58,10 @@ struct SafetyOutput {
   double v_mps = 0.0;
   double w_radps = 0.0;
   Limit limit = Limit::none;
-  std::string stop_cause;     ///< non-empty while held stopped for that reason
-  bool cancel_goal = false;   ///< joystick took over: cancel the click goal now
-  bool suspend_goal = false;  ///< link lost: suspend the click goal now
-  bool from_joystick = false; ///< the output is the governed joystick command
+  std::string stop_cause;      ///< non-empty while held stopped for that reason
+  bool cancel_goal = false;    ///< joystick took over: cancel the click goal now
+  bool suspend_goal = false;   ///< link lost: suspend the click goal now
+  bool from_joystick = false;  ///< the output is the governed joystick command
 };
 
 class Supervisor {

@@ -18,14 +18,14 @@ namespace clickgo::safety {
 struct GovernorConfig {
   double max_speed_mps = 0.4;
   double max_turn_rate_radps = core::degToRad(90.0);
-  double max_accel_mps2 = 0.5;        ///< also the braking deceleration assumed for stopping
-  double max_turn_accel_radps2 = 0.0; ///< 0 = 2 x max_turn_rate per second
-  double stop_margin_m = 0.05;        ///< clearance kept between footprint and obstacle
-  double slow_zone_m = 0.5;           ///< speed scales down linearly over this free distance
-  double min_speed_mps = 0.03;        ///< a cap below this is a stop
+  double max_accel_mps2 = 0.5;         ///< also the braking deceleration assumed for stopping
+  double max_turn_accel_radps2 = 0.0;  ///< 0 = 2 x max_turn_rate per second
+  double stop_margin_m = 0.05;         ///< clearance kept between footprint and obstacle
+  double slow_zone_m = 0.5;            ///< speed scales down linearly over this free distance
+  double min_speed_mps = 0.03;         ///< a cap below this is a stop
   double turn_check_rad = core::degToRad(20.0);  ///< in-place rotation checked this far ahead
-  double step_m = 0.02;               ///< sweep resolution along the path
-  double max_dt_s = 0.1;              ///< longer gaps between calls count as this for slewing
+  double step_m = 0.02;                          ///< sweep resolution along the path
+  double max_dt_s = 0.1;  ///< longer gaps between calls count as this for slewing
 };
 
 /// @brief Builds a GovernorConfig from a robot file (limits), other fields default.
@@ -33,12 +33,12 @@ GovernorConfig governorConfigFor(const core::RobotConfig& robot);
 
 /// @brief Why the governor changed a command.
 enum class Limit {
-  none,         ///< passed unchanged
-  invalid,      ///< non-finite input: zero
-  speed,        ///< clamped to max speed or turn rate
-  accel,        ///< slewed by the acceleration limit
-  slow_zone,    ///< scaled down in front of an obstacle
-  obstacle,     ///< stopped in front of an obstacle (translation and/or rotation)
+  none,       ///< passed unchanged
+  invalid,    ///< non-finite input: zero
+  speed,      ///< clamped to max speed or turn rate
+  accel,      ///< slewed by the acceleration limit
+  slow_zone,  ///< scaled down in front of an obstacle
+  obstacle,   ///< stopped in front of an obstacle (translation and/or rotation)
 };
 /// @brief "none", "invalid", "speed", "accel", "slow_zone", "obstacle".
 const char* limitName(Limit l);
@@ -46,8 +46,8 @@ const char* limitName(Limit l);
 struct GovernedCommand {
   double v_mps = 0.0;
   double w_radps = 0.0;
-  Limit limit = Limit::none;    ///< the strongest limit applied
-  double free_distance_m = 0.0; ///< free travel along the arc (inf when nothing in reach)
+  Limit limit = Limit::none;     ///< the strongest limit applied
+  double free_distance_m = 0.0;  ///< free travel along the arc (inf when nothing in reach)
 };
 
 /// @brief The velocity governor. Not thread-safe; call from the control thread.

@@ -1,0 +1,10 @@
+# Headless tools of the shared layer. clickgo-project: pixel <-> floor from the command line.
+add_library(clickgo_project_lib STATIC project/project_cli.cpp project/batch.cpp)
+target_include_directories(clickgo_project_lib PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/project>)
+target_link_libraries(clickgo_project_lib
+  PUBLIC clickgo::core
+  PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json clickgo_warnings)
+
+add_executable(clickgo-project project/main.cpp)
+target_link_libraries(clickgo-project PRIVATE clickgo_project_lib clickgo_warnings)

@@ -1,0 +1,8 @@
+// clickgo-project: pixel -> floor and floor -> pixel for a robot file (SPEC §1).
+#include <cstdio>
+
+#include "project_cli.hpp"
+
+int main(int argc, char** argv) {
+  return clickgo::tools::runProjectCli(argc, argv, stdin, stdout, stderr);
+}

@@ -20,7 +20,9 @@ m::Pose2D toIdl(const core::Pose2D& p) {
   return out;
 }
 
-core::Pose2D fromIdl(const m::Pose2D& p) { return core::Pose2D{p.x_m(), p.y_m(), p.yaw_rad()}; }
+core::Pose2D fromIdl(const m::Pose2D& p) {
+  return core::Pose2D{p.x_m(), p.y_m(), p.yaw_rad()};
+}
 
 std::vector<m::JointValue> toIdl(const core::JointValues& joints) {
   std::vector<m::JointValue> out;
@@ -281,7 +283,9 @@ void fromIdl(const m::Odometry& in, Odometry* out) {
   out->w_radps = in.w_radps();
 }
 
-bool withinLimits(const m::Odometry& /*in*/, std::string* /*why*/) { return true; }
+bool withinLimits(const m::Odometry& /*in*/, std::string* /*why*/) {
+  return true;
+}
 
 void toIdl(const Scan& in, m::Scan* out) {
   out->stamp_s(in.stamp_s);
@@ -384,7 +388,9 @@ void fromIdl(const m::CmdVelocity& in, CmdVelocity* out) {
   out->deadman = in.deadman();
 }
 
-bool withinLimits(const m::CmdVelocity& /*in*/, std::string* /*why*/) { return true; }
+bool withinLimits(const m::CmdVelocity& /*in*/, std::string* /*why*/) {
+  return true;
+}
 
 void toIdl(const CmdGoal& in, m::CmdGoal* out) {
   out->stamp_s(in.stamp_s);
@@ -406,7 +412,9 @@ void fromIdl(const m::CmdGoal& in, CmdGoal* out) {
   out->heading_rad = in.heading_rad();
 }
 
-bool withinLimits(const m::CmdGoal& /*in*/, std::string* /*why*/) { return true; }
+bool withinLimits(const m::CmdGoal& /*in*/, std::string* /*why*/) {
+  return true;
+}
 
 void toIdl(const CmdControl& in, m::CmdControl* out) {
   out->stamp_s(in.stamp_s);

@@ -49,9 +49,9 @@ CLICKGO_IDL_OF(CmdControl);
 CLICKGO_IDL_OF(Heartbeat);
 #undef CLICKGO_IDL_OF
 
-#define CLICKGO_CONVERTERS(Message)                                  \
-  void toIdl(const Message& in, ::clickgo::msg::Message* out);        \
-  void fromIdl(const ::clickgo::msg::Message& in, Message* out);      \
+#define CLICKGO_CONVERTERS(Message)                              \
+  void toIdl(const Message& in, ::clickgo::msg::Message* out);   \
+  void fromIdl(const ::clickgo::msg::Message& in, Message* out); \
   bool withinLimits(const ::clickgo::msg::Message& in, std::string* why)
 
 CLICKGO_CONVERTERS(RobotAnnouncement);

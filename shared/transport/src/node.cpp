@@ -4,6 +4,10 @@
 
 #include "clickgo/transport/node.hpp"
 
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <cmath>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -15,10 +19,6 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <spdlog/spdlog.h>
-
-#include <atomic>
-#include <cmath>
 #include <map>
 #include <mutex>
 #include <shared_mutex>
@@ -71,10 +71,10 @@ namespace {
 /// The generated TopicDataType of each message.
 template <class M>
 struct PubSubOf;
-#define CLICKGO_PUBSUB_OF(Message)                        \
-  template <>                                             \
-  struct PubSubOf<Message> {                              \
-    using Type = ::clickgo::msg::Message##PubSubType;     \
+#define CLICKGO_PUBSUB_OF(Message)                    \
+  template <>                                         \
+  struct PubSubOf<Message> {                          \
+    using Type = ::clickgo::msg::Message##PubSubType; \
   }
 CLICKGO_PUBSUB_OF(RobotAnnouncement);
 CLICKGO_PUBSUB_OF(VideoFrame);
@@ -138,7 +138,7 @@ struct NodeCore {
   /// Exclusive only while the participant is torn down; writes and entity deletions hold it
   /// shared.
   std::shared_mutex life;
-  bool alive = false;  ///< guarded by life
+  bool alive = false;   ///< guarded by life
   std::mutex entities;  ///< lazy creation below
   dds::DomainParticipant* participant = nullptr;
   dds::Publisher* publishers[2] = {nullptr, nullptr};  ///< [0] default, [1] robot partition
@@ -163,8 +163,8 @@ struct NodeCore {
     if (type.register_type(participant) != ReturnCode_t::RETCODE_OK) {
       throw TransportError(std::string("cannot register the type of ") + topicName(id));
     }
-    dds::Topic* t = participant->create_topic(topicName(id), type.get_type_name(),
-                                              dds::TOPIC_QOS_DEFAULT);
+    dds::Topic* t =
+        participant->create_topic(topicName(id), type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     if (t == nullptr) {
       throw TransportError(std::string("cannot create topic ") + topicName(id));
     }
@@ -439,12 +439,11 @@ class NodeImpl {
     core_->participant = dds::DomainParticipantFactory::get_instance()->create_participant(
         static_cast<dds::DomainId_t>(options.domain_id), qos);
     if (core_->participant == nullptr) {
-      throw TransportError("cannot create the DDS participant on domain " +
-                           std::to_string(options.domain_id) +
-                           (options.security_dir.empty()
-                                ? std::string()
-                                : " (were the security files of " + options.security_dir +
-                                      " accepted?)"));
+      throw TransportError(
+          "cannot create the DDS participant on domain " + std::to_string(options.domain_id) +
+          (options.security_dir.empty()
+               ? std::string()
+               : " (were the security files of " + options.security_dir + " accepted?)"));
     }
     core_->alive = true;
   }
@@ -505,8 +504,7 @@ bool Writer<M>::write(const M& message) {
     detail::toIdl(message, &sample);
     std::string why;
     if (!detail::withinLimits(sample, &why)) {
-      spdlog::warn("{}: refused to send an oversized sample: {}", topicName(TopicOf<M>::id),
-                   why);
+      spdlog::warn("{}: refused to send an oversized sample: {}", topicName(TopicOf<M>::id), why);
       return false;
     }
     return impl_->write(&sample);
@@ -536,7 +534,9 @@ Node::Node(const NodeOptions& options) : impl_(std::make_unique<detail::NodeImpl
 
 Node::~Node() = default;
 
-const NodeOptions& Node::options() const { return impl_->options(); }
+const NodeOptions& Node::options() const {
+  return impl_->options();
+}
 
 template <class M>
 std::unique_ptr<Writer<M>> Node::createWriter() {
@@ -548,12 +548,11 @@ std::unique_ptr<Reader<M>> Node::createReader(ReaderCallbacks<M> callbacks) {
   return std::make_unique<Reader<M>>(impl_->createReader<M>(std::move(callbacks)));
 }
 
-#define CLICKGO_INSTANTIATE(Message)                                                \
-  template class Writer<Message>;                                                   \
-  template class Reader<Message>;                                                   \
-  template std::unique_ptr<Writer<Message>> Node::createWriter<Message>();          \
-  template std::unique_ptr<Reader<Message>> Node::createReader<Message>(            \
-      ReaderCallbacks<Message>)
+#define CLICKGO_INSTANTIATE(Message)                                       \
+  template class Writer<Message>;                                          \
+  template class Reader<Message>;                                          \
+  template std::unique_ptr<Writer<Message>> Node::createWriter<Message>(); \
+  template std::unique_ptr<Reader<Message>> Node::createReader<Message>(ReaderCallbacks<Message>)
 
 CLICKGO_INSTANTIATE(RobotAnnouncement);
 CLICKGO_INSTANTIATE(VideoFrame);

@@ -27,10 +27,10 @@ struct StreamQos {
   bool transient_local = false;
   int depth_writer = 1;
   int depth_reader = 1;
-  double deadline_s = 0.0;       ///< 0 = none
-  double lease_s = 0.0;          ///< automatic liveliness lease, 0 = infinite
-  double announcement_s = 0.0;   ///< writer liveliness assertion period
-  double heartbeat_s = 0.0;      ///< reliable writer heartbeat period, 0 = Fast DDS default
+  double deadline_s = 0.0;      ///< 0 = none
+  double lease_s = 0.0;         ///< automatic liveliness lease, 0 = infinite
+  double announcement_s = 0.0;  ///< writer liveliness assertion period
+  double heartbeat_s = 0.0;     ///< reliable writer heartbeat period, 0 = Fast DDS default
 };
 
 StreamQos streamQos(TopicId id) {
@@ -117,8 +117,8 @@ std::string requireFile(const std::filesystem::path& dir, const char* name) {
   const std::filesystem::path path = dir / name;
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
-    throw TransportError("DDS security: missing file " + path.string() +
-                         " (security_dir needs " + name + ", see docs/SECURITY.md)");
+    throw TransportError("DDS security: missing file " + path.string() + " (security_dir needs " +
+                         name + ", see docs/SECURITY.md)");
   }
   return "file://" + std::filesystem::absolute(path).string();
 }
@@ -148,7 +148,9 @@ void addSecurity(const std::string& security_dir, dds::DomainParticipantQos* pq)
 
 }  // namespace
 
-bool isPerRobot(TopicId id) { return id != TopicId::robots; }
+bool isPerRobot(TopicId id) {
+  return id != TopicId::robots;
+}
 
 dds::DataWriterQos writerQos(TopicId id) {
   const StreamQos s = streamQos(id);

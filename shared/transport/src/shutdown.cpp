@@ -17,7 +17,9 @@ std::atomic<bool> g_shutdown{false};
 std::atomic<bool> g_installed{false};
 static_assert(std::atomic<bool>::is_always_lock_free, "the signal flag must be lock-free");
 
-extern "C" void clickgoOnSignal(int /*signal*/) { g_shutdown.store(true); }
+extern "C" void clickgoOnSignal(int /*signal*/) {
+  g_shutdown.store(true);
+}
 
 }  // namespace
 
@@ -33,9 +35,13 @@ void installShutdownHandlers() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
-bool shutdownRequested() { return g_shutdown.load(); }
+bool shutdownRequested() {
+  return g_shutdown.load();
+}
 
-void requestShutdown() { g_shutdown.store(true); }
+void requestShutdown() {
+  g_shutdown.store(true);
+}
 
 bool waitForShutdown(double timeout_s) {
   // A signal handler cannot notify a condition variable, so this polls the flag.
@@ -43,14 +49,14 @@ bool waitForShutdown(double timeout_s) {
   const auto deadline =
       std::chrono::steady_clock::now() +
       std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-          std::chrono::duration<double>(std::isfinite(timeout_s) ? std::max(0.0, timeout_s)
-                                                                 : 1e9));
+          std::chrono::duration<double>(std::isfinite(timeout_s) ? std::max(0.0, timeout_s) : 1e9));
   while (!g_shutdown.load()) {
     const auto now = std::chrono::steady_clock::now();
     if (now >= deadline) {
       return false;
     }
-    std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(kPoll, deadline - now));
+    std::this_thread::sleep_for(
+        std::min<std::chrono::steady_clock::duration>(kPoll, deadline - now));
   }
   return true;
 }

@@ -27,7 +27,7 @@ struct NoiseDraw {
   double cx_offset_px = 0.0, cy_offset_px = 0.0;
   double k1_offset = 0.0;
   core::JointValues joint_offsets_deg;
-  double odom_scale_error = 0.0;        ///< distance scale - 1
+  double odom_scale_error = 0.0;  ///< distance scale - 1
   double odom_heading_drift_rad_per_m = 0.0;
   double lidar_sigma_m = 0.0;
 };

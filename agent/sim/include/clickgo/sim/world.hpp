@@ -1,6 +1,21 @@
 #pragma once
 /// @file world.hpp
 /// @brief The world file of SPEC §2.
+///
+/// Keys and defaults (everything in metres / degrees as the key names say):
+/// - `name` (default: the file name without extension), `bounds_m` [x_min, x_max, y_min,
+///   y_max] (required, min < max; outside is solid, seen as walls kWallHeight_m high).
+/// - `obstacles` (default none): `type` box | wall | cylinder; box: `center_m`, `size_m`
+///   (> 0), `yaw_deg` (0); wall: `from_m`, `to_m` (distinct), `thickness_m` (0.1, > 0);
+///   cylinder: `center_m`, `radius_m` (> 0); all: `height_m` (> 0, required).
+/// - `movers` (default none): `path_m` (>= 2 points), `speed_mps` (>= 0, required),
+///   `radius_m` (0.25, > 0), `height_m` (1.7, > 0).
+/// - `floor_marks` (default none): `center_m`, `size_m` ([1.0, 0.6], > 0), `yaw_deg` (0),
+///   `color_rgb` ([220, 30, 30], integers 0..255).
+/// - `start` (required): `x_m`, `y_m`, `yaw_deg` (0); inside the bounds.
+/// - `goal` (optional): `x_m`, `y_m`, `yaw_deg` (0); inside the bounds.
+/// - `timeout_s` (default 60, > 0).
+/// Unknown keys are refused too (they are typos more often than not).
 
 #include <array>
 #include <string>
@@ -10,6 +25,7 @@
 
 namespace clickgo::sim {
 
+/// @brief A static obstacle standing on the floor.
 struct Obstacle {
   enum class Type { box, wall, cylinder } type = Type::box;
   Eigen::Vector2d center_m = Eigen::Vector2d::Zero();  ///< box, cylinder
@@ -24,15 +40,17 @@ struct Obstacle {
   core::Polygon2D polygon() const;
 };
 
+/// @brief A moving cylinder (a person) going back and forth along its path at speed_mps.
 struct Mover {
   double radius_m = 0.25;
   double height_m = 1.7;
   double speed_mps = 0.8;
   std::vector<Eigen::Vector2d> path_m;  ///< back and forth along it
-  /// Position at time t_s.
+  /// Position at time t_s (t = 0 at path_m[0]; reverses at each end).
   Eigen::Vector2d positionAt(double t_s) const;
 };
 
+/// @brief A painted rectangle on the floor (the paper's target areas).
 struct FloorMark {
   Eigen::Vector2d center_m = Eigen::Vector2d::Zero();
   Eigen::Vector2d size_m{1.0, 0.6};
@@ -40,6 +58,10 @@ struct FloorMark {
   std::array<int, 3> color_rgb{220, 30, 30};
 };
 
+/// Height of the walls that stand along the bounds (rendering; the lidar always sees them).
+constexpr double kWallHeight_m = 2.5;
+
+/// @brief A parsed, validated world file.
 struct World {
   std::string name;
   std::string file;
@@ -49,6 +71,7 @@ struct World {
   std::vector<FloorMark> floor_marks;
   core::Pose2D start;
   core::Pose2D goal;
+  bool has_goal = false;  ///< false when the file has no `goal`
   double timeout_s = 60.0;
 };
 

@@ -1,0 +1,371 @@
+/// @file simulator.cpp
+/// @brief The simulator: clock, physics sub-steps, sensor schedule, ground truth.
+
+#include "clickgo/sim/simulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+
+#include "camera_render.hpp"
+#include "clickgo/core/robot_config.hpp"
+#include "lidar.hpp"
+#include "physics.hpp"
+#include "scene.hpp"
+
+namespace clickgo::sim {
+namespace {
+
+core::Polygon2D placed(const core::Polygon2D& local, const core::Pose2D& pose) {
+  const double c = std::cos(pose.yaw_rad);
+  const double s = std::sin(pose.yaw_rad);
+  core::Polygon2D out;
+  out.reserve(local.size());
+  for (const auto& p : local) {
+    out.emplace_back(pose.x_m + c * p.x() - s * p.y(), pose.y_m + s * p.x() + c * p.y());
+  }
+  return out;
+}
+
+Eigen::Isometry3d worldToBase(const core::Pose2D& p) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::AngleAxisd(p.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  t.translation() = Eigen::Vector3d(p.x_m, p.y_m, 0.0);
+  return t;
+}
+
+/// A frame waiting to be taken: rendered lazily, since only the newest one is ever taken.
+struct FrameSnapshot {
+  std::uint64_t frame_id = 0;
+  double stamp_s = 0.0;
+  core::Pose2D true_pose;
+  core::JointValues configured_joints;
+  core::JointValues true_joints;
+};
+
+}  // namespace
+
+struct Simulator::Impl {
+  World world;
+  core::RobotConfig configured;
+  SimOptions options;
+  NoiseDraw noise;
+  core::CameraIntrinsics true_camera;
+  double field_radius = 0.0;
+  detail::DriveLimits limits;
+  std::vector<detail::Solid> statics;
+  std::unique_ptr<detail::CameraRenderer> renderer;
+  mutable std::mutex renderer_mutex;  // lazy construction when render_camera is off
+
+  mutable std::mutex mutex;  // guards everything below
+  agent::ManualClock clock;
+  std::mt19937_64 lidar_rng;
+  core::Pose2D true_pose;
+  core::Pose2D odom_pose;  ///< odometry frame = the start pose (starts at 0, 0, 0)
+  double v_mps = 0.0, w_radps = 0.0;
+  double cmd_v_mps = 0.0, cmd_w_radps = 0.0;
+  double odom_v_mps = 0.0, odom_w_radps = 0.0;
+  bool collided = false;
+  double path_m = 0.0;
+  core::JointValues joints_deg;   ///< commanded = what the agent believes
+  std::uint64_t scan_index = 0;   ///< scan k is due at k / lidar_rate_hz
+  std::uint64_t frame_index = 0;  ///< frame k is due at k / camera_rate_hz
+  std::optional<agent::LidarScan> pending_scan;
+  std::optional<FrameSnapshot> pending_frame;
+
+  core::JointValues trueJointsLocked() const {
+    core::JointValues out = joints_deg;
+    for (auto& [name, value] : out) {
+      const auto it = noise.joint_offsets_deg.find(name);
+      if (it != noise.joint_offsets_deg.end()) {
+        value += it->second;
+      }
+    }
+    return out;
+  }
+
+  core::CameraRig trueRig() const {
+    return core::CameraRig(core::KinematicChain(configured.chain), configured.optical_axes,
+                           core::CameraModel(true_camera));
+  }
+
+  Eigen::Isometry3d worldToOptical(const core::Pose2D& pose,
+                                   const core::JointValues& true_joints) const {
+    return worldToBase(pose) * trueRig().baseToOptical(true_joints);
+  }
+
+  const detail::CameraRenderer& camera() const {
+    std::lock_guard<std::mutex> lock(renderer_mutex);
+    if (!renderer) {
+      const_cast<Impl*>(this)->renderer = std::make_unique<detail::CameraRenderer>(true_camera);
+    }
+    return *renderer;
+  }
+
+  cv::Mat render(const core::Pose2D& pose, const core::JointValues& true_joints, double t_s) const {
+    cv::Mat img;
+    camera().render(detail::sceneAt(world, statics, t_s), world.floor_marks,
+                    worldToOptical(pose, true_joints), img);
+    return img;
+  }
+
+  void sampleScan(double t_s) {
+    const detail::Scene scene = detail::sceneAt(world, statics, t_s);
+    pending_scan =
+        detail::castScan(scene, true_pose, configured.lidar, noise.lidar_sigma_m, lidar_rng, t_s);
+  }
+
+  void sampleFrame(double t_s) {
+    FrameSnapshot f;
+    f.frame_id = frame_index;
+    f.stamp_s = t_s;
+    f.true_pose = true_pose;
+    f.configured_joints = joints_deg;
+    f.true_joints = trueJointsLocked();
+    pending_frame = f;
+  }
+
+  /// One physics sub-step of h seconds ending at t_end.
+  void physics(double h, double t_end) {
+    v_mps = detail::rampToward(v_mps, cmd_v_mps, limits.max_speed_mps, limits.max_accel_mps2, h);
+    w_radps = detail::rampToward(w_radps, cmd_w_radps, limits.max_turn_rate_radps,
+                                 limits.max_ang_accel_radps2, h);
+    const core::Pose2D next = detail::integrateArc(true_pose, v_mps, w_radps, h);
+    const detail::Scene scene = detail::sceneAt(world, statics, t_end);
+    if (v_mps != 0.0 || w_radps != 0.0 || !world.movers.empty()) {
+      const bool hit_now = detail::polygonCollides(scene, placed(configured.footprint_m, next));
+      if (hit_now) {
+        collided = true;  // latches; the robot stops where it was
+        v_mps = 0.0;
+        w_radps = 0.0;
+        odom_v_mps = 0.0;
+        odom_w_radps = 0.0;
+        return;
+      }
+    }
+    const double ds = v_mps * h;
+    const double dyaw = w_radps * h;
+    true_pose = next;
+    path_m += std::abs(ds);
+    const double ods = ds * (1.0 + noise.odom_scale_error);
+    const double odyaw = dyaw + noise.odom_heading_drift_rad_per_m * std::abs(ds);
+    odom_pose = detail::applyIncrement(odom_pose, ods, odyaw);
+    odom_v_mps = ods / h;
+    odom_w_radps = odyaw / h;
+  }
+};
+
+Simulator::Simulator(World world, core::RobotConfig configured, SimOptions options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.world = std::move(world);
+  s.configured = std::move(configured);
+  s.options = options;
+  if (!(s.options.physics_dt_s > 0.0) || !(s.options.lidar_rate_hz > 0.0) ||
+      !(s.options.camera_rate_hz > 0.0)) {
+    throw std::invalid_argument("SimOptions: physics_dt_s and the rates must be > 0");
+  }
+  std::mt19937_64 rng(s.options.seed);
+  s.noise = drawNoise(s.options.noise, s.configured, rng);
+  s.lidar_rng.seed(s.options.seed ^ 0x9e3779b97f4a7c15ull);
+
+  s.true_camera = s.configured.camera;
+  s.true_camera.fx *= s.noise.fx_scale;
+  s.true_camera.fy *= s.noise.fy_scale;
+  s.true_camera.cx += s.noise.cx_offset_px;
+  s.true_camera.cy += s.noise.cy_offset_px;
+  s.true_camera.distortion[0] += s.noise.k1_offset;
+  s.field_radius = detail::fieldRadius(s.true_camera);
+
+  s.limits.max_speed_mps = s.configured.max_speed_mps;
+  s.limits.max_turn_rate_radps = core::degToRad(s.configured.max_turn_rate_dps);
+  s.limits.max_accel_mps2 = s.configured.max_accel_mps2;
+  s.limits.max_ang_accel_radps2 = s.configured.max_accel_mps2 / detail::kWheelLever_m;
+
+  for (const Obstacle& o : s.world.obstacles) {
+    s.statics.push_back(detail::solidOf(o));
+  }
+  s.true_pose = s.world.start;
+  if (detail::polygonCollides(detail::sceneAt(s.world, s.statics, 0.0),
+                              placed(s.configured.footprint_m, s.true_pose))) {
+    throw core::ConfigError(s.world.file, "start",
+                            "the robot's footprint at the start collides with the world");
+  }
+  s.joints_deg = s.configured.joints_deg;
+  for (const auto& row : s.configured.chain) {
+    if (row.joint && s.joints_deg.count(*row.joint) == 0) {
+      s.joints_deg[*row.joint] = 0.0;
+    }
+  }
+  if (s.options.render_camera) {
+    s.renderer = std::make_unique<detail::CameraRenderer>(s.true_camera);
+  }
+  s.sampleScan(0.0);
+  s.sampleFrame(0.0);
+  s.scan_index = 1;
+  s.frame_index = 1;
+}
+
+Simulator::~Simulator() = default;
+
+void Simulator::step(double dt_s) {
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
+    return;
+  }
+  Impl& s = *impl_;
+  std::lock_guard<std::mutex> lock(s.mutex);
+  const double t_end = s.clock.now_s() + dt_s;
+  double t = s.clock.now_s();
+  while (t < t_end - 1e-12) {
+    const double t_scan = static_cast<double>(s.scan_index) / s.options.lidar_rate_hz;
+    const double t_frame = static_cast<double>(s.frame_index) / s.options.camera_rate_hz;
+    double t_next = std::min({t + s.options.physics_dt_s, t_end, t_scan, t_frame});
+    if (t_next <= t) {
+      t_next = std::min(t_end, t + 1e-9);
+    }
+    s.physics(t_next - t, t_next);
+    t = t_next;
+    s.clock.set(t);
+    if (t >= t_scan - 1e-12) {
+      s.sampleScan(t_scan);
+      ++s.scan_index;
+    }
+    if (t >= t_frame - 1e-12) {
+      s.sampleFrame(t_frame);
+      ++s.frame_index;
+    }
+  }
+  s.clock.set(t_end);
+}
+
+const agent::Clock& Simulator::clock() const {
+  return impl_->clock;
+}
+double Simulator::time_s() const {
+  return impl_->clock.now_s();
+}
+
+void Simulator::commandVelocity(double v_mps, double w_radps) {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  // Bad input never crashes the base: non-finite commands stop it.
+  const bool ok = std::isfinite(v_mps) && std::isfinite(w_radps);
+  impl_->cmd_v_mps = ok ? v_mps : 0.0;
+  impl_->cmd_w_radps = ok ? w_radps : 0.0;
+}
+
+void Simulator::commandJoints(const core::JointValues& joints_deg) {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  for (const auto& [name, value] : joints_deg) {
+    auto it = impl_->joints_deg.find(name);
+    if (it == impl_->joints_deg.end() || !std::isfinite(value)) {
+      continue;  // unknown joints and non-finite values are ignored
+    }
+    double v = value;
+    const auto lim = impl_->configured.joint_limits_deg.find(name);
+    if (lim != impl_->configured.joint_limits_deg.end()) {
+      v = std::clamp(v, lim->second.first, lim->second.second);
+    }
+    it->second = v;
+  }
+}
+
+std::optional<agent::OdometrySample> Simulator::latestOdometry() {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  agent::OdometrySample o;
+  o.stamp_s = impl_->clock.now_s();
+  o.pose = impl_->odom_pose;
+  o.v_mps = impl_->odom_v_mps;
+  o.w_radps = impl_->odom_w_radps;
+  return o;
+}
+
+std::optional<agent::LidarScan> Simulator::takeScan() {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  std::optional<agent::LidarScan> out;
+  out.swap(impl_->pending_scan);
+  return out;
+}
+
+std::optional<agent::CameraFrame> Simulator::takeFrame() {
+  std::optional<FrameSnapshot> snap;
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    snap.swap(impl_->pending_frame);
+  }
+  if (!snap) {
+    return std::nullopt;
+  }
+  agent::CameraFrame frame;
+  frame.frame_id = snap->frame_id;
+  frame.stamp_s = snap->stamp_s;
+  frame.joints_deg = snap->configured_joints;
+  if (impl_->options.render_camera) {
+    frame.bgr = impl_->render(snap->true_pose, snap->true_joints, snap->stamp_s);
+  }
+  return frame;
+}
+
+core::JointValues Simulator::joints() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->joints_deg;
+}
+
+const World& Simulator::world() const {
+  return impl_->world;
+}
+
+core::Pose2D Simulator::truePose() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->true_pose;
+}
+
+bool Simulator::collided() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->collided;
+}
+
+double Simulator::pathLength_m() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->path_m;
+}
+
+const NoiseDraw& Simulator::noise() const {
+  return impl_->noise;
+}
+
+core::CameraRig Simulator::trueRig() const {
+  return impl_->trueRig();
+}
+
+core::JointValues Simulator::trueJoints() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->trueJointsLocked();
+}
+
+std::optional<core::Pixel> Simulator::truePixelOf(const Eigen::Vector2d& world_point_m) const {
+  core::Pose2D pose;
+  core::JointValues joints;
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    pose = impl_->true_pose;
+    joints = impl_->trueJointsLocked();
+  }
+  return detail::projectWithOpenCv(impl_->true_camera, impl_->field_radius,
+                                   impl_->worldToOptical(pose, joints),
+                                   {world_point_m.x(), world_point_m.y(), 0.0});
+}
+
+cv::Mat Simulator::renderNow() const {
+  core::Pose2D pose;
+  core::JointValues joints;
+  double t = 0.0;
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    pose = impl_->true_pose;
+    joints = impl_->trueJointsLocked();
+    t = impl_->clock.now_s();
+  }
+  return impl_->render(pose, joints, t);
+}
+
+}  // namespace clickgo::sim

@@ -10,9 +10,11 @@ const char* controlModeName(ControlMode m) {
 }
 
 Supervisor::Supervisor(const agent::Clock& clock, const agent::Clock& wall,
-                       core::Polygon2D footprint_m, SafetyConfig config)
+                       core::Polygon2D footprint_m, SafetyConfig config,
+                       const agent::Clock* sensor_clock)
     : clock_(clock),
       wall_(wall),
+      sensor_(sensor_clock != nullptr ? *sensor_clock : clock),
       config_(config),
       governor_(std::move(footprint_m), config.governor),
       watchdog_(config.command_timeout_s),
@@ -55,7 +57,7 @@ void Supervisor::onCommandDeadlineMissed() {
 }
 
 void Supervisor::onScan(const agent::LidarScan& scan) {
-  lidar_.onSample(clock_.now_s());
+  lidar_.onSample(sensor_.now_s());
   governor_.setScan(scan);
 }
 
@@ -165,7 +167,8 @@ SafetyOutput Supervisor::update(double nav_v_mps, double nav_w_radps, bool goal_
     w = nav_w_radps;
   }
   takeover_pending_ = false;
-  if (lidar_.stale(now) && (v != 0.0 || w != 0.0 || goal_active)) {
+  const double sensor_now = sensor_.now_s();
+  if (lidar_.stale(sensor_now) && (v != 0.0 || w != 0.0 || goal_active)) {
     cause = "lidar_stale";
     v = 0.0;
     w = 0.0;
@@ -174,7 +177,7 @@ SafetyOutput Supervisor::update(double nav_v_mps, double nav_w_radps, bool goal_
     v = 0.0;
     w = 0.0;
   }
-  const GovernedCommand g = governor_.govern(v, w, now);
+  const GovernedCommand g = governor_.govern(v, w, sensor_now);
   out.v_mps = g.v_mps;
   out.w_radps = g.w_radps;
   out.limit = g.limit;

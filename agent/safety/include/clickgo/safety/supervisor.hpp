@@ -68,8 +68,11 @@ class Supervisor {
  public:
   /// @param clock injected clock (timeouts)
   /// @param wall local wall clock (system seconds), to age sender-stamped commands
+  /// @param sensor_clock clock of the sensor stamps (lidar staleness, governor slewing);
+  ///        nullptr = clock. The agent runs link and command timeouts on the steady clock and
+  ///        sensors on the simulator's clock, which runs faster with --realtime-factor.
   Supervisor(const agent::Clock& clock, const agent::Clock& wall, core::Polygon2D footprint_m,
-             SafetyConfig config);
+             SafetyConfig config, const agent::Clock* sensor_clock = nullptr);
 
   // ----- link -----
   /// @brief A console heartbeat (its send stamp, console clock) arrived now.
@@ -107,7 +110,7 @@ class Supervisor {
   std::optional<double> clockOffset() const { return offset_.offset(); }
   std::optional<double> rtt() const { return offset_.rtt(); }
   const VelocityGovernor& governor() const { return governor_; }
-  bool lidarStale() const { return lidar_.stale(clock_.now_s()); }
+  bool lidarStale() const { return lidar_.stale(sensor_.now_s()); }
 
  private:
   void updateLink(double now_s, SafetyOutput& out);
@@ -115,6 +118,7 @@ class Supervisor {
 
   const agent::Clock& clock_;
   const agent::Clock& wall_;
+  const agent::Clock& sensor_;
   SafetyConfig config_;
   VelocityGovernor governor_;
   CommandWatchdog watchdog_;

@@ -54,12 +54,12 @@ struct VelocityCommand {
 };
 
 struct ControllerConfig {
-  std::string navigator_ini;    ///< MRPT config (resources/nav/reactive.ini)
-  std::string ptg_cache_dir;    ///< empty = a temp dir per configuration
-  double stale_frame_s = 2.0;   ///< older frames are refused as stale_frame
+  std::string navigator_ini;   ///< MRPT config (resources/nav/reactive.ini)
+  std::string ptg_cache_dir;   ///< empty = a temp dir per configuration
+  double stale_frame_s = 2.0;  ///< older frames are refused as stale_frame
   double goal_tolerance_m = 0.01;
   double heading_tolerance_rad = 0.02;
-  double lidar_stale_s = 0.5;   ///< no scan for this long: stop, reason "lidar stale"
+  double lidar_stale_s = 0.5;  ///< no scan for this long: stop, reason "lidar stale"
   bool use_scan_matching = true;
 };
 
@@ -85,9 +85,9 @@ class Controller {
   /// A goal already on the floor (odometry frame), for tests and tools.
   GoalResult submitGoalOdom(std::uint64_t goal_id, const core::Pose2D& goal_odom,
                             bool keep_heading);
-  void cancel();   ///< -> cancelled, robot stopped
+  void cancel();                            ///< -> cancelled, robot stopped
   void suspend(const std::string& reason);  ///< -> suspended (link loss), robot stopped
-  void resume();   ///< suspended -> navigating
+  void resume();                            ///< suspended -> navigating
 
   // ----- periodic -----
   /// One control cycle: localize, navigate. Returns the command to send (zero when idle,
@@ -96,8 +96,8 @@ class Controller {
 
   // ----- state for display and logs -----
   NavStatusInfo status() const;
-  std::vector<core::Pose2D> plannedPath() const;  ///< odometry frame; empty if none
-  core::Pose2D pose() const;                      ///< corrected odometry pose, now
+  std::vector<core::Pose2D> plannedPath() const;             ///< odometry frame; empty if none
+  core::Pose2D pose() const;                                 ///< corrected odometry pose, now
   std::optional<core::Pose2D> poseAt(double stamp_s) const;  ///< from the pose history
   /// Called on every state change (same thread as the call that caused it).
   void setStateCallback(std::function<void(const NavStatusInfo&)> callback);

@@ -1,0 +1,86 @@
+#pragma once
+/// @file runner.hpp
+/// @brief clickgo-bench's trial runner (SPEC §2): the paper's experiments in the simulator,
+/// in-process and faster than real time, with a simulated operator clicking the goal.
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "clickgo/core/robot_config.hpp"
+#include "clickgo/sim/simulator.hpp"
+#include "clickgo/sim/world.hpp"
+
+namespace clickgo::bench {
+
+/// @brief How trials are run.
+struct RunOptions {
+  sim::NoiseKind noise = sim::NoiseKind::ideal;
+  std::uint64_t seed = 1;
+  double control_period_s = 0.05;  ///< controller tick (20 Hz)
+  double settle_s = 0.5;           ///< robot at rest before the click
+  std::string navigator_ini;       ///< empty = the default resources/nav/reactive.ini
+  std::string ptg_cache_dir;       ///< empty = per-configuration temp dir
+  bool use_scan_matching = true;
+};
+
+/// @brief One trial (SPEC §2 fields plus diagnostics).
+struct TrialResult {
+  double dx_m = 0.0, dy_m = 0.0;  ///< final position error in the goal's frame (truth)
+  double dyaw_rad = 0.0;
+  double time_s = 0.0;  ///< click to arrival (or to the end of the trial)
+  double path_m = 0.0;
+  bool collided = false;
+  bool success = false;
+  std::string reason;                 ///< why it failed, or "" when it succeeded
+  std::string final_state;            ///< navigation state at the end
+  std::vector<double> cycle_times_s;  ///< wall time of each control cycle
+  double sim_time_s = 0.0;            ///< simulated time of the run
+  double wall_time_s = 0.0;           ///< wall time of the run (without the navigator's init)
+  double init_time_s = 0.0;           ///< wall time of the controller construction
+  double posError() const;
+};
+
+/// @brief Summary over trials (SPEC §2 names).
+struct Summary {
+  int trials = 0;
+  double mean_pos_err_m = 0.0, max_pos_err_m = 0.0, mean_abs_dyaw_rad = 0.0;
+  double mean_time_s = 0.0, t_min_s = 0.0, success_rate = 0.0;
+  int collisions = 0;
+  double cycle_median_ms = 0.0, cycle_p99_ms = 0.0, cycle_max_ms = 0.0;
+  double speed_x_realtime = 0.0;
+  double mean_init_s = 0.0;
+};
+
+/// @brief The paper's figures for one experiment (computed from its tables 2, 4, 6).
+struct PaperFigures {
+  std::string table;
+  double mean_pos_err_m = 0.0, max_pos_err_m = 0.0;
+  std::optional<double> mean_abs_f_rad;
+  double mean_time_s = 0.0;
+};
+
+/// @brief Time-optimal straight line of `distance_m` under speed and acceleration limits.
+double minTime(double distance_m, double max_speed_mps, double max_accel_mps2);
+
+/// @brief Runs one trial. Never throws for a failing trial (the result says why); throws
+/// core::ConfigError for a bad configuration.
+TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
+                     const RunOptions& options, int trial_index);
+
+Summary summarize(const sim::World& world, const core::RobotConfig& robot,
+                  const std::vector<TrialResult>& trials);
+
+/// @brief The paper's figures for a world name (open_space, doorway, block), if any.
+std::optional<PaperFigures> paperFigures(const std::string& world_name);
+
+nlohmann::json toJson(const sim::World& world, const std::string& robot_file,
+                      const RunOptions& options, const std::vector<TrialResult>& trials,
+                      const Summary& summary);
+
+/// @brief The human table: ClickGo's figures beside the paper's.
+std::string humanTable(const sim::World& world, const Summary& summary);
+
+}  // namespace clickgo::bench

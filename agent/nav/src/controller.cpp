@@ -1,0 +1,352 @@
+#include "clickgo/nav/controller.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <exception>
+#include <utility>
+
+#include "clickgo/nav/final_approach.hpp"
+#include "clickgo/nav/goal_pipeline.hpp"
+#include "clickgo/nav/localizer.hpp"
+#include "reactive_navigator.hpp"
+
+namespace clickgo::nav {
+
+const char* navStateName(NavState s) {
+  switch (s) {
+    case NavState::idle:
+      return "idle";
+    case NavState::navigating:
+      return "navigating";
+    case NavState::aligning:
+      return "aligning";
+    case NavState::arrived:
+      return "arrived";
+    case NavState::failed:
+      return "failed";
+    case NavState::cancelled:
+      return "cancelled";
+    case NavState::suspended:
+      return "suspended";
+  }
+  return "idle";
+}
+
+namespace {
+
+enum class Phase { reactive, approach };
+
+ApproachLimits limitsFor(const core::RobotConfig& r, const ControllerConfig& c) {
+  ApproachLimits l;
+  l.max_speed_mps = r.max_speed_mps;
+  l.max_turn_rate_radps = core::degToRad(r.max_turn_rate_dps);
+  l.max_accel_mps2 = r.max_accel_mps2;
+  l.position_tolerance_m = std::min(0.004, c.goal_tolerance_m * 0.5);
+  l.heading_tolerance_rad = std::min(0.006, c.heading_tolerance_rad * 0.3);
+  return l;
+}
+
+}  // namespace
+
+struct Controller::Impl {
+  const agent::Clock& clock;
+  core::RobotConfig robot;
+  ControllerConfig config;
+  core::CameraRig rig;
+  Localizer localizer;
+  std::unique_ptr<ReactiveNavigator> navigator;
+  FinalApproach approach;
+  FrameStore frames;
+  std::optional<agent::LidarScan> scan;
+  std::function<void(const NavStatusInfo&)> callback;
+
+  NavStatusInfo status;
+  Phase phase = Phase::reactive;
+  bool has_goal = false;
+  double last_tick_s = -1.0;
+  double best_distance_m = 0.0;
+  double best_distance_time_s = 0.0;
+  double goal_start_s = 0.0;
+  double stale_since_s = -1.0;
+
+  Impl(const agent::Clock& c, core::RobotConfig r, ControllerConfig cfg)
+      : clock(c),
+        robot(std::move(r)),
+        config(std::move(cfg)),
+        rig(robot.rig()),
+        localizer([&] {
+          LocalizerConfig lc;
+          lc.use_scan_matching = config.use_scan_matching;
+          return lc;
+        }()),
+        approach(limitsFor(robot, config)) {
+    if (config.navigator_ini.empty())
+      config.navigator_ini = CLICKGO_NAV_DEFAULT_INI;
+    navigator =
+        std::make_unique<ReactiveNavigator>(robot, config.navigator_ini, config.ptg_cache_dir);
+  }
+
+  ClickContext context() const {
+    ClickContext ctx;
+    ctx.robot = &robot;
+    ctx.rig = &rig;
+    ctx.frames = &frames;
+    ctx.localizer = &localizer;
+    ctx.scan = scan ? &*scan : nullptr;
+    ctx.now_s = clock.now_s();
+    ctx.stale_frame_s = config.stale_frame_s;
+    ctx.clearance_margin_m = navigator->tuning().clearance_margin_m;
+    return ctx;
+  }
+
+  void setState(NavState s, std::string reason) {
+    const bool changed = s != status.state || reason != status.reason;
+    status.state = s;
+    status.reason = std::move(reason);
+    if (changed && callback) {
+      try {
+        callback(status);
+      } catch (const std::exception& e) {
+        spdlog::warn("nav state callback threw: {}", e.what());
+      }
+    }
+  }
+
+  double distanceToGoal() const {
+    const core::Pose2D p = localizer.pose();
+    return std::hypot(status.goal_odom.x_m - p.x_m, status.goal_odom.y_m - p.y_m);
+  }
+
+  GoalResult start(std::uint64_t goal_id, const GoalResult& r) {
+    if (!r.accepted)
+      return r;
+    navigator->cancel();
+    status.goal_id = goal_id;
+    status.goal_odom = r.goal_odom;
+    has_goal = true;
+    phase = Phase::reactive;
+    approach.reset();
+    goal_start_s = clock.now_s();
+    best_distance_m = distanceToGoal();
+    best_distance_time_s = goal_start_s;
+    status.distance_left_m = best_distance_m;
+    stale_since_s = -1.0;
+    setState(NavState::navigating, "");
+    return r;
+  }
+
+  void finish(NavState s, const std::string& reason) {
+    navigator->cancel();
+    has_goal = false;
+    setState(s, reason);
+  }
+
+  /// Obstacles from the latest scan, moved into the base frame at `pose_now`.
+  std::vector<Eigen::Vector2d> obstaclesNow(const core::Pose2D& pose_now) const {
+    std::vector<Eigen::Vector2d> pts;
+    if (!scan)
+      return pts;
+    pts = scanPointsInBase(*scan);
+    const auto scan_pose = localizer.poseAt(scan->stamp_s);
+    if (scan_pose) {
+      const core::Pose2D now_T_scan = core::compose(core::inverse(pose_now), *scan_pose);
+      for (auto& p : pts)
+        p = core::transformPoint(now_T_scan, p);
+    }
+    return pts;
+  }
+
+  VelocityCommand tick() {
+    const double now = clock.now_s();
+    const double dt = last_tick_s < 0.0 ? 0.05 : std::clamp(now - last_tick_s, 0.0, 0.5);
+    last_tick_s = now;
+    frames.prune(now, config.stale_frame_s + 1.0);
+    if (!has_goal || status.state == NavState::suspended)
+      return {};
+    const core::Pose2D pose = localizer.pose();
+    const auto odom = localizer.latestOdometry();
+    const double v = odom ? odom->v_mps : 0.0;
+    const double w = odom ? odom->w_radps : 0.0;
+    const double dist = distanceToGoal();
+    status.distance_left_m = dist;
+
+    // Sensor health: no fresh scan -> stop (and fail if it lasts).
+    const bool scan_fresh = scan && now - scan->stamp_s <= config.lidar_stale_s;
+    if (!scan_fresh) {
+      if (stale_since_s < 0.0)
+        stale_since_s = now;
+      if (now - stale_since_s > navigator->tuning().stuck_timeout_s) {
+        finish(NavState::failed, "lidar stale: no scan for too long");
+        return {};
+      }
+      status.reason = "lidar stale";
+      best_distance_time_s = now;  // no stuck verdict while we hold still on purpose
+      return {};
+    }
+    stale_since_s = -1.0;
+    if (status.reason == "lidar stale")
+      status.reason.clear();
+
+    // Stuck: no progress for stuck_timeout_s.
+    const NavTuning& tune = navigator->tuning();
+    if (dist < best_distance_m - tune.stuck_progress_m) {
+      best_distance_m = dist;
+      best_distance_time_s = now;
+    }
+    if (phase == Phase::reactive && now - best_distance_time_s > tune.stuck_timeout_s) {
+      finish(NavState::failed, "stuck: no progress toward the goal for " +
+                                   std::to_string(static_cast<int>(tune.stuck_timeout_s)) + " s");
+      return {};
+    }
+
+    const std::vector<Eigen::Vector2d> obstacles = obstaclesNow(pose);
+    if (phase == Phase::reactive) {
+      if (dist <= tune.approach_radius_m &&
+          approachIsClear(pose, status.goal_odom, robot.footprint_m, obstacles,
+                          tune.clearance_margin_m, approach.limits().turn_first_rad)) {
+        navigator->cancel();
+        phase = Phase::approach;
+        approach.reset();
+      }
+    }
+    if (phase == Phase::approach) {
+      const ApproachCommand c = approach.step(pose, v, w, status.goal_odom, dt);
+      if (c.phase == ApproachPhase::done) {
+        finish(NavState::arrived, "");
+        return {};
+      }
+      setState(c.phase == ApproachPhase::aligning ? NavState::aligning : NavState::navigating,
+               status.reason);
+      return {c.v_mps, c.w_radps};
+    }
+    // Reactive navigation.
+    if (!navigator->active())
+      navigator->navigateTo(status.goal_odom);
+    navigator->setState(now, pose, v, w);
+    navigator->setObstacles(obstacles, robot.lidar.z_m, true);
+    const NavStep s = navigator->step();
+    if (s.kind == NavStep::Kind::failed) {
+      finish(NavState::failed, s.reason);
+      return {};
+    }
+    if (s.kind == NavStep::Kind::reached) {
+      // MRPT thinks it is there but the straight way is not clear: hand over anyway when
+      // the footprint at the goal is free (checked at submit), else fail.
+      if (dist <= tune.approach_radius_m) {
+        phase = Phase::approach;
+        approach.reset();
+        return {};
+      }
+      finish(NavState::failed, "the navigator stopped short of the goal");
+      return {};
+    }
+    return {s.v_mps, s.w_radps};
+  }
+};
+
+Controller::Controller(const agent::Clock& clock, core::RobotConfig robot, ControllerConfig config)
+    : impl_(std::make_unique<Impl>(clock, std::move(robot), std::move(config))) {}
+
+Controller::~Controller() = default;
+
+void Controller::onOdometry(const agent::OdometrySample& odom) {
+  impl_->localizer.onOdometry(odom);
+}
+
+void Controller::onScan(const agent::LidarScan& scan) {
+  if (!std::isfinite(scan.stamp_s) || scan.ranges_m.empty() || !std::isfinite(scan.angle_min_rad) ||
+      !std::isfinite(scan.angle_increment_rad)) {
+    return;
+  }
+  try {
+    impl_->localizer.onScan(scan);
+  } catch (const std::exception& e) {
+    spdlog::warn("scan matching failed: {}", e.what());
+  }
+  impl_->scan = scan;
+}
+
+void Controller::onFrame(const agent::CameraFrame& frame) {
+  impl_->frames.add(frame.frame_id, FrameInfo{frame.stamp_s, frame.joints_deg});
+}
+
+GoalResult Controller::submitClick(const ClickGoal& goal) {
+  const GoalResult r = evaluateClick(goal, impl_->context());
+  return impl_->start(goal.goal_id, r);
+}
+
+GoalResult Controller::submitGoalOdom(std::uint64_t goal_id, const core::Pose2D& goal_odom,
+                                      bool keep_heading) {
+  core::Pose2D g = goal_odom;
+  const core::Pose2D now = impl_->localizer.pose();
+  if (keep_heading)
+    g.yaw_rad = now.yaw_rad;
+  const GoalResult r = evaluateOdomGoal(g, now, impl_->context());
+  return impl_->start(goal_id, r);
+}
+
+void Controller::cancel() {
+  if (impl_->has_goal || impl_->status.state == NavState::suspended) {
+    impl_->finish(NavState::cancelled, "cancelled");
+  }
+}
+
+void Controller::suspend(const std::string& reason) {
+  if (!impl_->has_goal)
+    return;
+  impl_->navigator->cancel();
+  impl_->setState(NavState::suspended, reason);
+}
+
+void Controller::resume() {
+  if (impl_->status.state != NavState::suspended || !impl_->has_goal)
+    return;
+  impl_->phase = Phase::reactive;
+  impl_->approach.reset();
+  impl_->best_distance_time_s = impl_->clock.now_s();
+  impl_->setState(NavState::navigating, "");
+}
+
+VelocityCommand Controller::tick() {
+  try {
+    VelocityCommand c = impl_->tick();
+    if (!std::isfinite(c.v_mps) || !std::isfinite(c.w_radps))
+      return {};
+    return c;
+  } catch (const std::exception& e) {
+    spdlog::error("controller tick failed: {}", e.what());
+    return {};
+  }
+}
+
+NavStatusInfo Controller::status() const {
+  return impl_->status;
+}
+
+std::vector<core::Pose2D> Controller::plannedPath() const {
+  std::vector<core::Pose2D> path;
+  if (!impl_->has_goal)
+    return path;
+  if (impl_->phase == Phase::reactive)
+    path = impl_->navigator->plannedPath();
+  // Final approach segment (or the rest of the way) to the goal.
+  if (path.empty())
+    path.push_back(impl_->localizer.pose());
+  path.push_back(impl_->status.goal_odom);
+  return path;
+}
+
+core::Pose2D Controller::pose() const {
+  return impl_->localizer.pose();
+}
+
+std::optional<core::Pose2D> Controller::poseAt(double stamp_s) const {
+  return impl_->localizer.poseAt(stamp_s);
+}
+
+void Controller::setStateCallback(std::function<void(const NavStatusInfo&)> callback) {
+  impl_->callback = std::move(callback);
+}
+
+}  // namespace clickgo::nav

@@ -175,7 +175,7 @@ void toIdl(const RobotDescription& in, m::RobotDescription* out) {
     chain.push_back(std::move(d));
   }
   out->chain(std::move(chain));
-  out->optical_axes(r.optical_axes);
+  out->optical_axes(std::vector<std::string>(r.optical_axes.begin(), r.optical_axes.end()));
   out->joints_deg(toIdl(r.joints_deg));
   std::vector<m::JointLimit> limits;
   for (const auto& [name, range] : r.joint_limits_deg) {
@@ -230,7 +230,11 @@ void fromIdl(const m::RobotDescription& in, RobotDescription* out) {
     row.alpha_deg = d.alpha_deg();
     r.chain.push_back(row);
   }
-  r.optical_axes = in.optical_axes();
+  // Missing entries stay empty (and are refused by core::opticalRotation on use).
+  r.optical_axes = {};
+  for (std::size_t i = 0; i < r.optical_axes.size() && i < in.optical_axes().size(); ++i) {
+    r.optical_axes[i] = in.optical_axes()[i];
+  }
   r.joints_deg = fromIdl(in.joints_deg());
   r.joint_limits_deg.clear();
   for (const auto& l : in.joint_limits_deg()) {
@@ -252,9 +256,11 @@ bool withinLimits(const m::RobotDescription& in, std::string* why) {
       .text("name", in.name())
       .size("footprint_m", in.footprint_m().size(), Limits::kMaxFootprintVertices)
       .text("camera.camera_name", in.camera().camera_name())
-      .size("chain", in.chain().size(), Limits::kMaxListItems)
+      .size("chain", in.chain().size(), Limits::kMaxDescriptionItems)
+      .size("joints_deg", in.joints_deg().size(), Limits::kMaxDescriptionItems)
       .joints("joints_deg", in.joints_deg())
-      .size("joint_limits_deg", in.joint_limits_deg().size(), Limits::kMaxListItems);
+      .size("joint_limits_deg", in.joint_limits_deg().size(), Limits::kMaxDescriptionItems)
+      .size("optical_axes", in.optical_axes().size(), 3);
   for (const auto& d : in.chain()) {
     c.text("chain.joint", d.joint());
   }

@@ -1,0 +1,60 @@
+#pragma once
+/// @file main_window.hpp
+/// @brief The console window: video, side panel (robot picker, mode toggle, buttons,
+/// status, mini-map, key help), keyboard handling, settings.
+
+#include <QMainWindow>
+
+class QComboBox;
+class QLabel;
+class QPushButton;
+class QSettings;
+
+namespace clickgo::console {
+
+class ConsoleViewModel;
+class VideoView;
+class MiniMap;
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+
+ public:
+  explicit MainWindow(ConsoleViewModel* model, QWidget* parent = nullptr);
+  ~MainWindow() override;
+  VideoView* videoView() const { return video_; }
+  MiniMap* miniMap() const { return map_; }
+  QPushButton* modeButton() const { return mode_button_; }
+  QComboBox* robotPicker() const { return picker_; }
+  /// @brief Status texts (for tests and accessibility).
+  QString linkText() const;
+  QString videoText() const;
+  QString navText() const;
+  /// @brief Handles a console key; true if it was one (used by the event filter).
+  bool handleKey(int key, bool press, bool auto_repeat);
+  /// @brief Restores geometry/mode from QSettings; saves on close.
+  void restoreSettings();
+
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override;
+  void closeEvent(QCloseEvent* event) override;
+  void changeEvent(QEvent* event) override;
+
+ private:
+  void refresh();
+  void rebuildPicker();
+
+  ConsoleViewModel* model_;
+  VideoView* video_ = nullptr;
+  MiniMap* map_ = nullptr;
+  QComboBox* picker_ = nullptr;
+  QPushButton* mode_button_ = nullptr;
+  QLabel* link_label_ = nullptr;
+  QLabel* video_label_ = nullptr;
+  QLabel* nav_label_ = nullptr;
+  QLabel* speed_label_ = nullptr;
+  QLabel* notice_label_ = nullptr;
+  bool updating_picker_ = false;
+};
+
+}  // namespace clickgo::console

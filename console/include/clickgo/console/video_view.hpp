@@ -1,0 +1,40 @@
+#pragma once
+/// @file video_view.hpp
+/// @brief The live video, whole and aspect kept, with the overlays of the view-model, the
+/// hover label, the banners; mouse input is mapped to frame pixels and given to the model.
+
+#include <QWidget>
+#include <cstdint>
+
+#include "clickgo/console/frame_geometry.hpp"
+
+namespace clickgo::console {
+
+class ConsoleViewModel;
+
+class VideoView : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit VideoView(ConsoleViewModel* model, QWidget* parent = nullptr);
+  /// @brief Where the shown frame is drawn now.
+  FrameLayout layout() const;
+  QSize sizeHint() const override { return {800, 600}; }
+  QSize minimumSizeHint() const override { return {320, 240}; }
+
+ protected:
+  void paintEvent(QPaintEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
+  void leaveEvent(QEvent* event) override;
+
+ private:
+  std::optional<core::Pixel> toFrame(const QPoint& widget_pos) const;
+
+  ConsoleViewModel* model_;
+  std::uint64_t last_painted_frame_ = 0;
+  bool pressed_ = false;
+};
+
+}  // namespace clickgo::console

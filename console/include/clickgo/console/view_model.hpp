@@ -1,0 +1,226 @@
+#pragma once
+/// @file view_model.hpp
+/// @brief The console's state and rules, without widgets: robot, shown frame, telemetry,
+/// link and video health, mode and input arbitration, hover checks, overlays. Widgets
+/// draw what it computes and forward user input to it; the DDS bridge feeds it through
+/// queued signals and sends what it emits. Tests drive it directly.
+
+#include <QObject>
+#include <QString>
+#include <QTimer>
+#include <deque>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "clickgo/console/clock_sync.hpp"
+#include "clickgo/console/drive_input.hpp"
+#include "clickgo/console/shown_frame.hpp"
+#include "clickgo/core/goal_check.hpp"
+#include "clickgo/core/projection.hpp"
+#include "clickgo/transport/messages.hpp"
+
+namespace clickgo::console {
+
+enum class Mode { click, joystick };
+enum class LinkState { waiting, up, lost };
+
+/// @brief "click" / "joystick".
+const char* modeName(Mode m);
+
+struct ViewModelOptions {
+  double link_lost_s = 1.0;     ///< no heartbeat for this long -> link lost
+  double video_lost_s = 1.0;    ///< no frame for this long -> video lost
+  double tilt_step_deg = 5.0;   ///< Page Up / Page Down step
+  double drag_min_m = 0.15;     ///< a drag shorter than this on the floor sets no heading
+  double path_half_width_m = 0.12;
+  double joystick_speed_fraction = 0.6;  ///< keys drive at this fraction of the limits
+};
+
+/// @brief The hover preview at one frame pixel.
+struct HoverState {
+  bool active = false;
+  core::Pixel pixel;     ///< frame pixel
+  core::FloorHit hit;    ///< refusal, or the floor point in the shown frame's base
+  double yaw_rad = 0.0;  ///< heading of the previewed footprint (shown frame's base)
+};
+
+/// @brief Everything drawn over the video, in frame pixels.
+struct VideoOverlays {
+  core::PixelPolylines hover_footprint;
+  bool hover_ok = false;
+  std::string hover_text;  ///< "Click to drive here" or the refusal in words
+  core::Pixel hover_pixel;
+  bool hover_active = false;
+  core::PixelPolylines goal_footprint;
+  core::PixelPolylines goal_arrow;  ///< shaft and head of the final heading
+  core::PixelPolylines drag_arrow;  ///< heading being set by a drag
+  core::PixelPolylines path_ribbon; ///< closed outline(s) of the ribbon
+  core::PixelPolylines path_centre;
+  std::vector<core::Pixel> lidar_px;
+};
+
+/// @brief The mini-map content, in the robot's current base frame (metres).
+struct MapContent {
+  core::Polygon2D footprint_m;
+  std::vector<Eigen::Vector2d> lidar_m;
+  core::Polygon2D path_m;
+  std::optional<core::Pose2D> goal;
+};
+
+/// @brief See file comment. All times come from the injected clock (seconds, system
+/// epoch, the clock heartbeat stamps are on).
+class ConsoleViewModel : public QObject {
+  Q_OBJECT
+
+ public:
+  using ClockFn = std::function<double()>;
+  explicit ConsoleViewModel(ClockFn clock = {}, ViewModelOptions options = {},
+                            QObject* parent = nullptr);
+
+  // ---- state ----
+  double now() const { return clock_(); }
+  bool hasRobot() const { return has_robot_; }
+  const transport::RobotDescription& robot() const { return robot_; }
+  bool hasFrame() const { return has_frame_; }
+  const ShownFrame& frame() const { return frame_; }
+  Mode mode() const { return mode_; }
+  LinkState linkState() const;
+  bool videoLost() const;
+  double rttS() const { return link_.rtt_s; }
+  bool clockSynced() const { return link_valid_; }
+  double clockOffsetS() const { return link_.offset_s; }
+  double videoRateHz() const;
+  /// @brief Median glass-to-glass latency of recent painted frames (nullopt until synced).
+  std::optional<double> videoLatencyS() const;
+  const transport::NavStatus& navStatus() const { return nav_; }
+  bool hasNavStatus() const { return has_nav_; }
+  bool goalActive() const;
+  const transport::Odometry& odometry() const { return odom_; }
+  const HoverState& hover() const { return hover_; }
+  const std::vector<transport::RobotAnnouncement>& robots() const { return robots_; }
+  const QString& connectedRobotId() const { return robot_id_; }
+  const DriveInput& drive() const { return drive_; }
+  /// @brief The last notice shown to the operator (refused click, ...), and when.
+  const QString& lastNotice() const { return notice_; }
+  double lastNoticeS() const { return notice_s_; }
+  /// @brief Banner text over the video ("" when none).
+  QString bannerText() const;
+
+  // ---- geometry for the widgets ----
+  /// @brief Projector of the shown frame (camera pose at its joints); nullopt without a
+  /// robot description or a frame.
+  std::optional<core::Projector> shownProjector() const;
+  /// @brief The latest scan re-expressed in the shown frame's base (nullopt if none).
+  std::optional<core::LidarView> scanInShownFrame() const;
+  VideoOverlays videoOverlays() const;
+  MapContent mapContent() const;
+
+  // ---- input from the user ----
+  /// @brief Hover at a frame pixel: runs core::checkClick on the shown frame.
+  void hoverAt(const core::Pixel& frame_px);
+  void clearHover();
+  /// @brief Press on the video starts a click (or a drag that sets the heading).
+  void pressAt(const core::Pixel& frame_px);
+  void dragTo(const core::Pixel& frame_px);
+  /// @brief Release ends the click: sends the goal if accepted. @return true if sent.
+  bool releaseAt(const core::Pixel& frame_px);
+  /// @brief A click without drag. @return true if a goal was sent.
+  bool clickAt(const core::Pixel& frame_px, std::optional<double> heading_rad = std::nullopt);
+  void keyPressed(DriveKey key);
+  void keyReleased(DriveKey key);
+  void releaseAllKeys();
+  void setGamepad(bool deadman, double stick_x, double stick_y);
+  void stop();
+  void cancelGoal();
+  void setMode(Mode m);
+  void toggleMode();
+  void tilt(double delta_deg);
+  void selectRobot(const QString& robot_id);
+  /// @brief Called by the video widget once a frame has been painted (latency figure).
+  void framePainted(std::uint64_t frame_id);
+  /// @brief Steady-rate work: link/video timeouts and joystick commands (20 Hz timer).
+  void tick();
+  /// @brief Starts the internal 20 Hz tick timer.
+  void start();
+
+ public slots:
+  void onRobotDescription(const clickgo::transport::RobotDescription& d);
+  void onFrame(const clickgo::console::ShownFrame& f);
+  void onOdometry(const clickgo::transport::Odometry& o);
+  void onScan(const clickgo::transport::Scan& s);
+  void onNavStatus(const clickgo::transport::NavStatus& s);
+  void onPath(const clickgo::transport::Path& p);
+  /// @brief A heartbeat from the robot arrived; sample set when it echoed ours.
+  void onHeartbeat(bool has_sample, double rtt_s, double offset_s);
+  void onRobotAnnounced(const clickgo::transport::RobotAnnouncement& a);
+  void onRobotGone(const QString& robot_id);
+  void onConnected(const QString& robot_id);
+  /// @brief Shows a message to the operator (refusals, errors).
+  void showNotice(const QString& text);
+
+ signals:
+  void changed();
+  void goalCommand(const clickgo::transport::CmdGoal& goal);
+  void velocityCommand(const clickgo::transport::CmdVelocity& cmd);
+  void controlCommand(const clickgo::transport::CmdControl& cmd);
+  void connectRobot(const QString& robot_id);
+  void notice(const QString& text);
+  /// @brief Latency of a painted frame (capture -> painted, robot clock), for figures.
+  void framePaintedLatency(std::uint64_t frame_id, double latency_s);
+
+ private:
+  void postNotice(const QString& text) { showNotice(text); }
+  void sendDrive(const DriveCommand& c);
+  void sendControl(transport::CmdControl::Command command, const std::string& mode = {},
+                   const core::JointValues& joints = {});
+  void enterJoystickFromInput();
+  void updateDriveLimits();
+  std::optional<double> defaultHeadingInShownFrame() const;
+  /// @brief Refuses a click when the link or the video is lost (posts why).
+  bool clicksAllowed();
+
+  ClockFn clock_;
+  ViewModelOptions options_;
+  QTimer timer_;
+
+  bool has_robot_ = false;
+  transport::RobotDescription robot_;
+  core::CameraRig rig_;
+  bool has_frame_ = false;
+  ShownFrame frame_;
+  bool has_odom_ = false;
+  transport::Odometry odom_;
+  bool has_scan_ = false;
+  transport::Scan scan_;
+  bool has_nav_ = false;
+  transport::NavStatus nav_;
+  transport::Path path_;
+  std::vector<transport::RobotAnnouncement> robots_;
+  QString robot_id_;
+
+  Mode mode_ = Mode::click;
+  DriveInput drive_;
+  std::uint64_t vel_seq_ = 0;
+  std::uint64_t ctl_seq_ = 0;
+  std::uint64_t goal_seq_ = 0;
+  HoverState hover_;
+  bool pressing_ = false;
+  core::Pixel press_px_;
+  std::optional<double> drag_heading_;
+  core::JointValues joints_cmd_;
+
+  double last_heartbeat_s_ = -1.0;
+  double first_seen_s_ = 0.0;
+  LinkSample link_;
+  bool link_valid_ = false;
+  LinkState last_link_state_ = LinkState::waiting;
+  bool last_video_lost_ = false;
+  std::deque<double> frame_times_s_;
+  std::deque<double> latencies_s_;
+  QString notice_;
+  double notice_s_ = -1.0;
+};
+
+}  // namespace clickgo::console

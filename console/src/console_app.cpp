@@ -1,0 +1,123 @@
+#include "clickgo/console/console_app.hpp"
+
+#include <CLI/CLI.hpp>
+#include <QApplication>
+#include <QFile>
+#include <QIcon>
+#include <QTextStream>
+#include <QTimer>
+#include <cstdio>
+#include <memory>
+
+#include "clickgo/console/dds_bridge.hpp"
+#include "clickgo/console/gamepad_input.hpp"
+#include "clickgo/console/main_window.hpp"
+#include "clickgo/console/view_model.hpp"
+
+namespace clickgo::console {
+
+namespace {
+
+void wire(ConsoleViewModel& vm, DdsBridge* bridge) {
+  QObject::connect(bridge, &DdsBridge::robotAnnounced, &vm, &ConsoleViewModel::onRobotAnnounced);
+  QObject::connect(bridge, &DdsBridge::robotGone, &vm, &ConsoleViewModel::onRobotGone);
+  QObject::connect(bridge, &DdsBridge::connected, &vm, &ConsoleViewModel::onConnected);
+  QObject::connect(bridge, &DdsBridge::robotDescription, &vm,
+                   &ConsoleViewModel::onRobotDescription);
+  QObject::connect(bridge, &DdsBridge::frame, &vm, &ConsoleViewModel::onFrame);
+  QObject::connect(bridge, &DdsBridge::odometry, &vm, &ConsoleViewModel::onOdometry);
+  QObject::connect(bridge, &DdsBridge::scan, &vm, &ConsoleViewModel::onScan);
+  QObject::connect(bridge, &DdsBridge::navStatus, &vm, &ConsoleViewModel::onNavStatus);
+  QObject::connect(bridge, &DdsBridge::path, &vm, &ConsoleViewModel::onPath);
+  QObject::connect(bridge, &DdsBridge::heartbeat, &vm, &ConsoleViewModel::onHeartbeat);
+  QObject::connect(bridge, &DdsBridge::error, &vm, &ConsoleViewModel::showNotice);
+  QObject::connect(&vm, &ConsoleViewModel::goalCommand, bridge, &DdsBridge::sendGoal);
+  QObject::connect(&vm, &ConsoleViewModel::velocityCommand, bridge, &DdsBridge::sendVelocity);
+  QObject::connect(&vm, &ConsoleViewModel::controlCommand, bridge, &DdsBridge::sendControl);
+  QObject::connect(&vm, &ConsoleViewModel::connectRobot, bridge, &DdsBridge::connectRobot);
+}
+
+}  // namespace
+
+int runConsole(int argc, char** argv) {
+  QApplication app(argc, argv);  // removes Qt's own arguments (-platform, ...)
+  QApplication::setOrganizationName("ClickGo");
+  QApplication::setApplicationName("clickgo-console");
+  QFont font = QApplication::font();
+  font.setPointSizeF(std::max(13.0, font.pointSizeF()));
+  QApplication::setFont(font);
+
+  CLI::App cli{"ClickGo operator console"};
+  std::string robot_id;
+  int domain = 0;
+  std::string security;
+  bool loopback = false;
+  std::string latency_log;
+  double quit_after_s = 0.0;
+  cli.add_option("--robot-id", robot_id, "Robot to connect to (default: the first discovered)");
+  cli.add_option("--domain", domain, "DDS domain id (0..232)")->check(CLI::Range(0, 232));
+  cli.add_option("--security", security, "DDS Security directory (see docs/SECURITY.md)")
+      ->check(CLI::ExistingDirectory);
+  cli.add_flag("--loopback", loopback, "DDS over 127.0.0.1 and shared memory only");
+  cli.add_option("--latency-log", latency_log,
+                 "Append 'frame_id latency_s' of every painted frame to FILE (figures)");
+  cli.add_option("--quit-after", quit_after_s, "Quit after S seconds (figures, tests)");
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e) == 0 ? 0 : 2;
+  }
+
+  registerConsoleMetaTypes();
+  ConsoleViewModel vm;
+  BridgeOptions bo;
+  bo.domain_id = domain;
+  bo.security_dir = security;
+  bo.robot_id = robot_id;
+  bo.loopback_only = loopback;
+  DdsBridge::Threaded bridge(bo);
+  wire(vm, bridge.bridge());
+  if (!robot_id.empty()) {
+    vm.onConnected(QString::fromStdString(robot_id));
+  }
+
+  std::unique_ptr<QFile> log;
+  std::unique_ptr<QTextStream> log_stream;
+  if (!latency_log.empty()) {
+    log = std::make_unique<QFile>(QString::fromStdString(latency_log));
+    if (!log->open(QIODevice::WriteOnly | QIODevice::Append | QIODevice::Text)) {
+      std::fprintf(stderr, "clickgo-console: cannot write %s\n", latency_log.c_str());
+      return 2;
+    }
+    log_stream = std::make_unique<QTextStream>(log.get());
+    QObject::connect(&vm, &ConsoleViewModel::framePaintedLatency, &vm,
+                     [&](std::uint64_t id, double latency_s) {
+                       *log_stream << id << ' ' << latency_s << '\n';
+                     });
+  }
+
+  MainWindow window(&vm);
+  GamepadInput gamepad;
+  QObject::connect(&gamepad, &GamepadInput::stateChanged, &vm, &ConsoleViewModel::setGamepad);
+  QObject::connect(&gamepad, &GamepadInput::deviceChanged, &vm, [&vm](const QString& name) {
+    if (!name.isEmpty()) {
+      vm.showNotice(QObject::tr("Gamepad %1: hold L1 and use the left stick to drive.").arg(name));
+    }
+  });
+  window.restoreSettings();
+  window.show();
+  vm.start();
+  bridge.start();
+  if (quit_after_s > 0.0) {
+    QTimer::singleShot(static_cast<int>(quit_after_s * 1000.0), &app, &QApplication::quit);
+  }
+  const int rc = app.exec();
+  vm.releaseAllKeys();
+  bridge.stop();  // sends a zero command, deletes the DDS entities, joins the thread
+  if (log_stream) {
+    log_stream->flush();
+  }
+  return rc;
+}
+
+}  // namespace clickgo::console

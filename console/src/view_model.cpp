@@ -1,0 +1,464 @@
+#include "clickgo/console/view_model.hpp"
+
+#include <QMetaType>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace clickgo::console {
+
+namespace {
+double systemNow() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+}  // namespace
+
+void registerConsoleMetaTypes() {
+  static const bool done = [] {
+    qRegisterMetaType<ShownFrame>("clickgo::console::ShownFrame");
+    qRegisterMetaType<transport::RobotAnnouncement>("clickgo::transport::RobotAnnouncement");
+    qRegisterMetaType<transport::RobotDescription>("clickgo::transport::RobotDescription");
+    qRegisterMetaType<transport::Odometry>("clickgo::transport::Odometry");
+    qRegisterMetaType<transport::Scan>("clickgo::transport::Scan");
+    qRegisterMetaType<transport::NavStatus>("clickgo::transport::NavStatus");
+    qRegisterMetaType<transport::Path>("clickgo::transport::Path");
+    qRegisterMetaType<transport::CmdGoal>("clickgo::transport::CmdGoal");
+    qRegisterMetaType<transport::CmdVelocity>("clickgo::transport::CmdVelocity");
+    qRegisterMetaType<transport::CmdControl>("clickgo::transport::CmdControl");
+    return true;
+  }();
+  (void)done;
+}
+
+const char* modeName(Mode m) { return m == Mode::click ? "click" : "joystick"; }
+
+ConsoleViewModel::ConsoleViewModel(ClockFn clock, ViewModelOptions options, QObject* parent)
+    : QObject(parent), clock_(clock ? std::move(clock) : ClockFn(systemNow)), options_(options) {
+  registerConsoleMetaTypes();
+  first_seen_s_ = clock_();
+  timer_.setInterval(50);
+  timer_.setTimerType(Qt::PreciseTimer);
+  connect(&timer_, &QTimer::timeout, this, &ConsoleViewModel::tick);
+}
+
+void ConsoleViewModel::start() { timer_.start(); }
+
+// ---------------------------------------------------------------- state
+
+LinkState ConsoleViewModel::linkState() const {
+  if (last_heartbeat_s_ < 0.0) {
+    return clock_() - first_seen_s_ > 3.0 * options_.link_lost_s && !robot_id_.isEmpty()
+               ? LinkState::lost
+               : LinkState::waiting;
+  }
+  return clock_() - last_heartbeat_s_ > options_.link_lost_s ? LinkState::lost : LinkState::up;
+}
+
+bool ConsoleViewModel::videoLost() const {
+  return !has_frame_ || clock_() - frame_.receive_s > options_.video_lost_s;
+}
+
+double ConsoleViewModel::videoRateHz() const {
+  const double now = clock_();
+  int n = 0;
+  for (double t : frame_times_s_) {
+    if (now - t <= 1.0) {
+      ++n;
+    }
+  }
+  return n;
+}
+
+std::optional<double> ConsoleViewModel::videoLatencyS() const {
+  if (latencies_s_.empty() || !link_valid_) {
+    return std::nullopt;
+  }
+  std::vector<double> v(latencies_s_.begin(), latencies_s_.end());
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+bool ConsoleViewModel::goalActive() const {
+  return has_nav_ && (nav_.state == "navigating" || nav_.state == "aligning" ||
+                      nav_.state == "suspended");
+}
+
+QString ConsoleViewModel::bannerText() const {
+  if (robot_id_.isEmpty()) {
+    return tr("Looking for robots…");
+  }
+  const LinkState link = linkState();
+  if (link == LinkState::lost) {
+    return tr("Connection to the robot lost — the robot stops by itself. Clicks are ignored.");
+  }
+  if (link == LinkState::waiting) {
+    return tr("Connecting to %1…").arg(robot_id_);
+  }
+  if (!has_robot_) {
+    return tr("Waiting for the robot's description…");
+  }
+  if (videoLost()) {
+    return has_frame_ ? tr("Video lost — the picture is frozen. Clicks are ignored.")
+                      : tr("Waiting for video…");
+  }
+  return {};
+}
+
+// ---------------------------------------------------------------- inputs from the bridge
+
+void ConsoleViewModel::onRobotDescription(const transport::RobotDescription& d) {
+  robot_ = d;
+  try {
+    rig_ = d.robot.rig();
+    has_robot_ = true;
+  } catch (const std::exception& e) {
+    has_robot_ = false;
+    postNotice(tr("The robot's description is unusable: %1").arg(e.what()));
+  }
+  joints_cmd_ = d.robot.joints_deg;
+  updateDriveLimits();
+  emit changed();
+}
+
+void ConsoleViewModel::updateDriveLimits() {
+  DriveLimits l = drive_.limits();
+  if (has_robot_) {
+    l.v_mps = options_.joystick_speed_fraction * robot_.robot.max_speed_mps;
+    l.w_radps = options_.joystick_speed_fraction * core::degToRad(robot_.robot.max_turn_rate_dps);
+  }
+  drive_.setLimits(l);
+}
+
+void ConsoleViewModel::onFrame(const ShownFrame& f) {
+  if (has_frame_ && f.meta.frame_id != 0 && f.meta.frame_id < frame_.meta.frame_id &&
+      f.meta.stamp_s < frame_.meta.stamp_s) {
+    return;  // an older frame arriving late
+  }
+  frame_ = f;
+  has_frame_ = true;
+  const double now = clock_();
+  frame_times_s_.push_back(now);
+  while (!frame_times_s_.empty() && now - frame_times_s_.front() > 2.0) {
+    frame_times_s_.pop_front();
+  }
+  if (joints_cmd_.empty()) {
+    joints_cmd_ = f.meta.joints_deg;
+  }
+  if (hover_.active) {
+    hoverAt(hover_.pixel);  // re-check on the new frame
+  }
+  emit changed();
+}
+
+void ConsoleViewModel::onOdometry(const transport::Odometry& o) {
+  odom_ = o;
+  has_odom_ = true;
+}
+
+void ConsoleViewModel::onScan(const transport::Scan& s) {
+  scan_ = s;
+  has_scan_ = true;
+}
+
+void ConsoleViewModel::onNavStatus(const transport::NavStatus& s) {
+  const bool new_refusal = !s.refusal.empty() && (s.goal_id != nav_.goal_id || !has_nav_ ||
+                                                  s.refusal != nav_.refusal);
+  nav_ = s;
+  has_nav_ = true;
+  if (new_refusal) {
+    const auto r = core::refusalFromCode(s.refusal);
+    postNotice(tr("The robot refused the goal: %1")
+                   .arg(r ? QString::fromStdString(std::string(core::refusalMessage(*r)))
+                          : QString::fromStdString(s.refusal)));
+  }
+  emit changed();
+}
+
+void ConsoleViewModel::onPath(const transport::Path& p) {
+  path_ = p;
+  emit changed();
+}
+
+void ConsoleViewModel::onHeartbeat(bool has_sample, double rtt_s, double offset_s) {
+  last_heartbeat_s_ = clock_();
+  if (has_sample) {
+    link_.rtt_s = rtt_s;
+    link_.offset_s = offset_s;
+    link_valid_ = true;
+  }
+}
+
+void ConsoleViewModel::onRobotAnnounced(const transport::RobotAnnouncement& a) {
+  auto it = std::find_if(robots_.begin(), robots_.end(),
+                         [&](const auto& r) { return r.robot_id == a.robot_id; });
+  if (it == robots_.end()) {
+    robots_.push_back(a);
+  } else {
+    *it = a;
+  }
+  if (robot_id_.isEmpty()) {
+    selectRobot(QString::fromStdString(a.robot_id));  // first robot discovered
+  }
+  emit changed();
+}
+
+void ConsoleViewModel::onRobotGone(const QString& robot_id) {
+  robots_.erase(std::remove_if(robots_.begin(), robots_.end(),
+                               [&](const auto& r) { return r.robot_id == robot_id.toStdString(); }),
+                robots_.end());
+  emit changed();
+}
+
+void ConsoleViewModel::onConnected(const QString& robot_id) {
+  if (robot_id == robot_id_) {
+    return;
+  }
+  robot_id_ = robot_id;
+  has_robot_ = false;
+  has_frame_ = false;
+  has_nav_ = false;
+  has_scan_ = false;
+  has_odom_ = false;
+  path_ = {};
+  last_heartbeat_s_ = -1.0;
+  link_valid_ = false;
+  first_seen_s_ = clock_();
+  latencies_s_.clear();
+  frame_times_s_.clear();
+  emit changed();
+}
+
+void ConsoleViewModel::selectRobot(const QString& robot_id) {
+  if (robot_id.isEmpty() || robot_id == robot_id_) {
+    return;
+  }
+  onConnected(robot_id);
+  emit connectRobot(robot_id);
+}
+
+// ---------------------------------------------------------------- user input
+
+void ConsoleViewModel::showNotice(const QString& text) {
+  notice_ = text;
+  notice_s_ = clock_();
+  emit notice(text);
+  emit changed();
+}
+
+bool ConsoleViewModel::clicksAllowed() {
+  if (linkState() != LinkState::up) {
+    postNotice(tr("No connection to the robot: the click was ignored."));
+    return false;
+  }
+  if (videoLost() || !has_robot_) {
+    postNotice(tr("The video is frozen: the click was ignored."));
+    return false;
+  }
+  return true;
+}
+
+void ConsoleViewModel::pressAt(const core::Pixel& frame_px) {
+  pressing_ = true;
+  press_px_ = frame_px;
+  drag_heading_.reset();
+  hoverAt(frame_px);
+}
+
+void ConsoleViewModel::dragTo(const core::Pixel& frame_px) {
+  if (!pressing_) {
+    hoverAt(frame_px);
+    return;
+  }
+  drag_heading_.reset();
+  const auto proj = shownProjector();
+  if (proj) {
+    const core::FloorHit a = proj->pixelToFloor(press_px_);
+    core::Projector unlimited(proj->camera(), proj->baseToOptical(), 1e6);
+    const core::FloorHit b = unlimited.pixelToFloor(frame_px);
+    if (a.ok() && b.ok() && (b.point_m - a.point_m).norm() >= options_.drag_min_m) {
+      drag_heading_ = std::atan2(b.point_m.y() - a.point_m.y(), b.point_m.x() - a.point_m.x());
+    }
+  }
+  hoverAt(press_px_);
+  emit changed();
+}
+
+bool ConsoleViewModel::releaseAt(const core::Pixel& frame_px) {
+  if (!pressing_) {
+    return false;
+  }
+  dragTo(frame_px);
+  pressing_ = false;
+  const auto heading = drag_heading_;
+  drag_heading_.reset();
+  const bool sent = clickAt(press_px_, heading);
+  hoverAt(frame_px);
+  return sent;
+}
+
+bool ConsoleViewModel::clickAt(const core::Pixel& frame_px, std::optional<double> heading_rad) {
+  if (mode_ != Mode::click) {
+    setMode(Mode::click);  // a click on the video means "go there"
+  }
+  if (!clicksAllowed()) {
+    return false;
+  }
+  hover_.yaw_rad = heading_rad.value_or(defaultHeadingInShownFrame().value_or(0.0));
+  const auto proj = shownProjector();
+  const auto scan = scanInShownFrame();
+  const core::FloorHit hit = core::checkClick(*proj, frame_px, scan ? &*scan : nullptr,
+                                              robot_.robot.footprint_m, hover_.yaw_rad);
+  if (!hit.ok()) {
+    postNotice(tr("Not sent: %1").arg(
+        QString::fromStdString(core::refusalMessage(hit.refusal, robot_.robot.max_range_m))));
+    return false;
+  }
+  transport::CmdGoal g;
+  g.stamp_s = clock_();
+  g.goal_id = (static_cast<std::uint64_t>(g.stamp_s * 1000.0) << 8) + (++goal_seq_ & 0xff);
+  g.frame_id = frame_.meta.frame_id;
+  g.u_px = frame_px.u;
+  g.v_px = frame_px.v;
+  g.has_heading = heading_rad.has_value();
+  g.heading_rad = heading_rad.value_or(0.0);
+  emit goalCommand(g);
+  postNotice(tr("Goal sent: %1 m ahead, %2 m to the %3.")
+                 .arg(hit.point_m.x(), 0, 'f', 1)
+                 .arg(std::abs(hit.point_m.y()), 0, 'f', 1)
+                 .arg(hit.point_m.y() >= 0 ? tr("left") : tr("right")));
+  return true;
+}
+
+void ConsoleViewModel::enterJoystickFromInput() {
+  if (mode_ == Mode::click) {
+    setMode(Mode::joystick);
+  }
+  if (goalActive()) {
+    cancelGoal();
+  }
+}
+
+void ConsoleViewModel::keyPressed(DriveKey key) {
+  if (drive_.press(key)) {
+    enterJoystickFromInput();
+    tick();
+  }
+}
+
+void ConsoleViewModel::keyReleased(DriveKey key) {
+  if (drive_.release(key)) {
+    tick();
+  }
+}
+
+void ConsoleViewModel::releaseAllKeys() {
+  drive_.releaseAll();
+  tick();
+}
+
+void ConsoleViewModel::setGamepad(bool deadman, double stick_x, double stick_y) {
+  const bool was = drive_.active();
+  drive_.setGamepad(deadman, stick_x, stick_y);
+  if (!was && drive_.active()) {
+    enterJoystickFromInput();
+  }
+  tick();
+}
+
+void ConsoleViewModel::sendDrive(const DriveCommand& c) {
+  transport::CmdVelocity cmd;
+  cmd.stamp_s = clock_();
+  cmd.seq = ++vel_seq_;
+  cmd.v_mps = c.v_mps;
+  cmd.w_radps = c.w_radps;
+  cmd.deadman = c.deadman;
+  emit velocityCommand(cmd);
+}
+
+void ConsoleViewModel::sendControl(transport::CmdControl::Command command,
+                                   const std::string& mode, const core::JointValues& joints) {
+  transport::CmdControl c;
+  c.stamp_s = clock_();
+  c.seq = ++ctl_seq_;
+  c.command = command;
+  c.mode = mode;
+  c.joints_deg = joints;
+  emit controlCommand(c);
+}
+
+void ConsoleViewModel::stop() {
+  drive_.releaseAll();
+  tick();
+  sendDrive(DriveCommand{});
+  sendControl(transport::CmdControl::Command::stop);
+  postNotice(tr("Stop."));
+}
+
+void ConsoleViewModel::cancelGoal() {
+  sendControl(transport::CmdControl::Command::cancel);
+  postNotice(tr("Goal cancelled."));
+}
+
+void ConsoleViewModel::setMode(Mode m) {
+  if (m == mode_) {
+    return;
+  }
+  mode_ = m;
+  if (m == Mode::click && drive_.active()) {
+    drive_.releaseAll();
+    tick();
+  }
+  sendControl(transport::CmdControl::Command::set_mode, modeName(m));
+  emit changed();
+}
+
+void ConsoleViewModel::toggleMode() { setMode(mode_ == Mode::click ? Mode::joystick : Mode::click); }
+
+void ConsoleViewModel::tilt(double delta_deg) {
+  if (joints_cmd_.empty() && has_robot_) {
+    joints_cmd_ = robot_.robot.joints_deg;
+  }
+  auto it = joints_cmd_.find("tilt");
+  if (it == joints_cmd_.end()) {
+    postNotice(tr("This robot's camera cannot tilt."));
+    return;
+  }
+  double t = it->second + delta_deg;
+  if (has_robot_) {
+    const auto lim = robot_.robot.joint_limits_deg.find("tilt");
+    if (lim != robot_.robot.joint_limits_deg.end()) {
+      t = std::clamp(t, lim->second.first, lim->second.second);
+    }
+  }
+  it->second = t;
+  sendControl(transport::CmdControl::Command::set_joints, {}, joints_cmd_);
+  postNotice(tr("Camera tilt %1°.").arg(t, 0, 'f', 0));
+}
+
+void ConsoleViewModel::framePainted(std::uint64_t frame_id) {
+  if (!has_frame_ || frame_.meta.frame_id != frame_id || !link_valid_) {
+    return;
+  }
+  const double latency = clock_() + link_.offset_s - frame_.meta.stamp_s;
+  latencies_s_.push_back(latency);
+  while (latencies_s_.size() > 60) {
+    latencies_s_.pop_front();
+  }
+  emit framePaintedLatency(frame_id, latency);
+}
+
+void ConsoleViewModel::tick() {
+  if (auto c = drive_.update(clock_())) {
+    sendDrive(*c);
+  }
+  const LinkState link = linkState();
+  const bool vlost = videoLost();
+  if (link != last_link_state_ || vlost != last_video_lost_) {
+    last_link_state_ = link;
+    last_video_lost_ = vlost;
+    emit changed();
+  }
+}
+
+}  // namespace clickgo::console

@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# The README's first command: installs what is missing, builds, then starts a simulated robot
+# (clickgo-agent on a world of resources/worlds/) and the operator console on a free DDS domain.
+# Ctrl-C, or closing the console window, stops both.
+#
+# Usage: scripts/demo.sh [--world NAME|FILE] [--domain N] [--robot FILE] [--no-build]
+#   --world   world name in resources/worlds/ (default open_space) or a world file
+#   --domain  DDS domain id (default: a random free one in 100..230)
+#   --robot   robot file (default resources/robots/webot.yaml)
+#   --no-build  skip install and build (use what is in the build directory)
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+world="open_space"
+domain=""
+robot="$root/resources/robots/webot.yaml"
+do_build=1
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --world) world="$2"; shift 2 ;;
+    --domain) domain="$2"; shift 2 ;;
+    --robot) robot="$2"; shift 2 ;;
+    --no-build) do_build=0; shift ;;
+    -h|--help) sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "demo.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
+  esac
+done
+
+if [ -f "$world" ]; then
+  world_file="$world"
+else
+  world_file="$root/resources/worlds/$world.yaml"
+fi
+if [ ! -f "$world_file" ]; then
+  echo "demo.sh: no world '$world'. Worlds:" >&2
+  ls "$root/resources/worlds" | sed -n 's/\.yaml$//p' | sed 's/^/  /' >&2
+  exit 2
+fi
+
+if [ "$do_build" -eq 1 ]; then
+  "$root/scripts/install-deps.sh"
+  "$root/scripts/build.sh"
+fi
+bin="${CLICKGO_BUILD_DIR:-$root/build}/bin"
+for exe in clickgo-agent clickgo-console; do
+  if [ ! -x "$bin/$exe" ]; then
+    echo "demo.sh: $bin/$exe is missing (did the build fail?)" >&2
+    exit 1
+  fi
+done
+if [ -z "${DISPLAY:-}" ] && [ -z "${WAYLAND_DISPLAY:-}" ]; then
+  echo "demo.sh: no display. Run it in a desktop session (or: xvfb-run -a scripts/demo.sh)." >&2
+  exit 1
+fi
+
+# A free domain: nobody bound to its discovery port (Fast DDS: 7400 + 250 * domain).
+port_in_use() {
+  if command -v ss >/dev/null 2>&1; then
+    ss -Huln "sport = :$1" 2>/dev/null | grep -q .
+  else
+    grep -qi ":$(printf '%04X' "$1") " /proc/net/udp /proc/net/udp6 2>/dev/null
+  fi
+}
+if [ -z "$domain" ]; then
+  for _ in $(seq 1 50); do
+    domain=$((100 + RANDOM % 131))
+    port_in_use $((7400 + 250 * domain)) || break
+  done
+fi
+robot_id="demo-$$"
+echo "[demo] world $(basename "$world_file" .yaml), robot $(basename "$robot" .yaml), DDS domain $domain"
+
+agent_pid=""
+console_pid=""
+cleanup() {
+  trap - INT TERM EXIT
+  if [ -n "$console_pid" ] && kill -0 "$console_pid" 2>/dev/null; then
+    kill -TERM "$console_pid" 2>/dev/null || true
+  fi
+  if [ -n "$agent_pid" ] && kill -0 "$agent_pid" 2>/dev/null; then
+    kill -INT "$agent_pid" 2>/dev/null || true  # the agent stops the robot and leaves cleanly
+    for _ in $(seq 1 50); do
+      kill -0 "$agent_pid" 2>/dev/null || break
+      sleep 0.1
+    done
+    kill -KILL "$agent_pid" 2>/dev/null || true
+  fi
+  wait 2>/dev/null || true
+  echo "[demo] stopped"
+}
+trap cleanup INT TERM EXIT
+
+"$bin/clickgo-agent" --robot "$robot" --world "$world_file" --domain "$domain" \
+  --robot-id "$robot_id" &
+agent_pid=$!
+"$bin/clickgo-console" --domain "$domain" --robot-id "$robot_id" &
+console_pid=$!
+echo "[demo] agent pid $agent_pid, console pid $console_pid — close the window or press Ctrl-C to stop"
+set +e
+wait -n "$agent_pid" "$console_pid"
+set -e
+if ! kill -0 "$agent_pid" 2>/dev/null; then
+  echo "[demo] the agent stopped; closing the console" >&2
+fi

@@ -1,0 +1,17 @@
+# Console tests: pure helpers, the view-model and real Qt widgets on the offscreen platform.
+find_package(Qt5 5.15 REQUIRED COMPONENTS Test)
+add_executable(test_console
+  console_test_util.hpp
+  test_main.cpp
+  test_frame_geometry.cpp
+  test_clock_sync.cpp
+  test_drive_input.cpp
+  test_view_model.cpp
+  test_widgets.cpp)
+target_link_libraries(test_console PRIVATE clickgo_console_lib Qt5::Test GTest::gtest
+  clickgo_warnings)
+target_compile_definitions(test_console PRIVATE
+  CLICKGO_TEST_RESOURCE_DIR="${CLICKGO_RESOURCE_DIR}")
+gtest_discover_tests(test_console
+  PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" LABELS console
+  DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,196 @@
+// The view-model alone: hover checks, clicks, link and video loss, heading by drag, overlays.
+#include <gtest/gtest.h>
+
+#include <QSignalSpy>
+#include <cmath>
+
+#include "console_test_util.hpp"
+
+using namespace clickgo;
+using namespace clickgo::console;
+using clickgo::console::test::Rig;
+
+TEST(ViewModel, HoverAcceptsNearFloor) {
+  Rig r;
+  r.vm.hoverAt(r.pixelOf(1.5, 0.2));
+  ASSERT_TRUE(r.vm.hover().active);
+  EXPECT_EQ(r.vm.hover().hit.refusal, core::Refusal::none);
+  EXPECT_NEAR(r.vm.hover().hit.point_m.x(), 1.5, 1e-3);
+  EXPECT_NEAR(r.vm.hover().hit.point_m.y(), 0.2, 1e-3);
+  const auto o = r.vm.videoOverlays();
+  EXPECT_TRUE(o.hover_ok);
+  EXPECT_FALSE(o.hover_footprint.empty());
+}
+
+TEST(ViewModel, HoverRefusesSkyFarFloorAndObstacle) {
+  Rig r;
+  // Sky: the top row of the picture looks above the horizon (camera 20 deg down, ~23 deg
+  // half vertical field of view).
+  r.vm.hoverAt({320.0, 0.0});
+  EXPECT_EQ(r.vm.hover().hit.refusal, core::Refusal::above_horizon);
+  // Far floor: visible in the picture but beyond the robot's click range.
+  const double far_m = r.robot.max_range_m + 1.0;
+  const auto far_px = r.projector().floorToPixel({far_m, 0.0});
+  ASSERT_TRUE(far_px.ok()) << "the far floor point should be in the picture";
+  r.vm.hoverAt(far_px.pixel);
+  EXPECT_EQ(r.vm.hover().hit.refusal, core::Refusal::beyond_range);
+  EXPECT_NE(r.vm.videoOverlays().hover_text.find("Too far"), std::string::npos);
+  // Obstacle: a wall at 2 m; floor behind it at 3 m is refused, floor before it is fine.
+  r.vm.onScan(r.wallScan(2.0));
+  r.vm.hoverAt(r.pixelOf(3.0, 0.0));
+  EXPECT_EQ(r.vm.hover().hit.refusal, core::Refusal::on_obstacle);
+  EXPECT_FALSE(r.vm.videoOverlays().hover_ok);
+  EXPECT_FALSE(r.vm.videoOverlays().hover_footprint.empty());  // red footprint still drawn
+  r.vm.hoverAt(r.pixelOf(1.6, 0.0));
+  EXPECT_EQ(r.vm.hover().hit.refusal, core::Refusal::none);
+}
+
+TEST(ViewModel, ScanIsReexpressedInTheShownFramesBase) {
+  Rig r;
+  // The frame was taken 1 m back along x; the scan now sees a wall 2 m ahead of the robot,
+  // i.e. 3 m ahead of the shown frame's base. A floor point 2.5 m ahead in the frame is
+  // before the wall, 3.5 m is behind it.
+  r.vm.onFrame(test::makeFrame(r.robot, 2, r.t_s, core::Pose2D{-1.0, 0.0, 0.0}));
+  auto scan = r.wallScan(2.0);
+  scan.odom_pose = core::Pose2D{0.0, 0.0, 0.0};
+  r.vm.onScan(scan);
+  r.vm.hoverAt(r.pixelOf(2.5, 0.0));
+  EXPECT_EQ(r.vm.hover().hit.refusal, core::Refusal::none);
+  r.vm.hoverAt(r.pixelOf(3.5, 0.0));
+  EXPECT_EQ(r.vm.hover().hit.refusal, core::Refusal::on_obstacle);
+}
+
+TEST(ViewModel, ClickSendsTheGoalOnTheShownFrame) {
+  Rig r;
+  QSignalSpy goals(&r.vm, &ConsoleViewModel::goalCommand);
+  const core::Pixel px = r.pixelOf(2.0, -0.3);
+  EXPECT_TRUE(r.vm.clickAt(px));
+  ASSERT_EQ(goals.count(), 1);
+  const auto g = goals.at(0).at(0).value<transport::CmdGoal>();
+  EXPECT_EQ(g.frame_id, r.vm.frame().meta.frame_id);
+  EXPECT_DOUBLE_EQ(g.u_px, px.u);
+  EXPECT_DOUBLE_EQ(g.v_px, px.v);
+  EXPECT_FALSE(g.has_heading);
+  // A refused click sends nothing and says why.
+  EXPECT_FALSE(r.vm.clickAt({320.0, 0.0}));
+  EXPECT_EQ(goals.count(), 1);
+  EXPECT_TRUE(r.vm.lastNotice().contains("horizon"));
+}
+
+TEST(ViewModel, DragSetsTheFinalHeading) {
+  Rig r;
+  QSignalSpy goals(&r.vm, &ConsoleViewModel::goalCommand);
+  r.vm.pressAt(r.pixelOf(2.0, 0.0));
+  r.vm.dragTo(r.pixelOf(2.0, 0.8));  // towards the left: heading +90 deg
+  EXPECT_FALSE(r.vm.videoOverlays().drag_arrow.empty());
+  EXPECT_TRUE(r.vm.releaseAt(r.pixelOf(2.0, 0.8)));
+  ASSERT_EQ(goals.count(), 1);
+  const auto g = goals.at(0).at(0).value<transport::CmdGoal>();
+  EXPECT_TRUE(g.has_heading);
+  EXPECT_NEAR(g.heading_rad, core::kPi / 2.0, 0.02);
+  const auto px = r.pixelOf(2.0, 0.0);
+  EXPECT_NEAR(g.u_px, px.u, 1e-9);  // the goal is where the press was
+  // A short drag is a plain click.
+  r.vm.pressAt(r.pixelOf(1.5, 0.0));
+  EXPECT_TRUE(r.vm.releaseAt(r.pixelOf(1.52, 0.0)));
+  EXPECT_FALSE(goals.at(1).at(0).value<transport::CmdGoal>().has_heading);
+}
+
+TEST(ViewModel, LostLinkOrVideoRefusesClicksAndShowsBanner) {
+  Rig r;
+  EXPECT_TRUE(r.vm.bannerText().isEmpty());
+  QSignalSpy goals(&r.vm, &ConsoleViewModel::goalCommand);
+  const core::Pixel px = r.pixelOf(2.0, 0.0);
+  // Video frozen for 2 s while the link lives.
+  r.t_s += 2.0;
+  r.vm.onHeartbeat(false, 0, 0);
+  EXPECT_TRUE(r.vm.videoLost());
+  EXPECT_TRUE(r.vm.bannerText().contains("Video lost"));
+  EXPECT_FALSE(r.vm.clickAt(px));
+  // Link silent too.
+  r.t_s += 2.0;
+  EXPECT_EQ(r.vm.linkState(), LinkState::lost);
+  EXPECT_TRUE(r.vm.bannerText().contains("lost"));
+  EXPECT_FALSE(r.vm.clickAt(px));
+  EXPECT_TRUE(r.vm.lastNotice().contains("ignored"));
+  EXPECT_EQ(goals.count(), 0);
+  // Back: clicks work again.
+  r.advance(0.1);
+  EXPECT_EQ(r.vm.linkState(), LinkState::up);
+  EXPECT_TRUE(r.vm.bannerText().isEmpty());
+  EXPECT_TRUE(r.vm.clickAt(px));
+}
+
+TEST(ViewModel, JoystickKeysCancelAGoalAndSwitchMode) {
+  Rig r;
+  transport::NavStatus ns;
+  ns.state = "navigating";
+  ns.goal = {2.0, 0.0, 0.0};
+  ns.goal_id = 5;
+  r.vm.onNavStatus(ns);
+  QSignalSpy vel(&r.vm, &ConsoleViewModel::velocityCommand);
+  QSignalSpy ctl(&r.vm, &ConsoleViewModel::controlCommand);
+  r.vm.keyPressed(DriveKey::forward);
+  EXPECT_EQ(r.vm.mode(), Mode::joystick);
+  bool cancelled = false;
+  bool mode_set = false;
+  for (const auto& args : ctl) {
+    const auto c = args.at(0).value<transport::CmdControl>();
+    cancelled = cancelled || c.command == transport::CmdControl::Command::cancel;
+    mode_set = mode_set || (c.command == transport::CmdControl::Command::set_mode &&
+                            c.mode == "joystick");
+  }
+  EXPECT_TRUE(cancelled);
+  EXPECT_TRUE(mode_set);
+  ASSERT_EQ(vel.count(), 1);
+  const auto v = vel.at(0).at(0).value<transport::CmdVelocity>();
+  EXPECT_GT(v.v_mps, 0.0);
+  EXPECT_LE(v.v_mps, r.robot.max_speed_mps);
+  EXPECT_TRUE(v.deadman);
+  // Steady rate on the model's tick: 20 Hz.
+  for (int i = 0; i < 20; ++i) {
+    r.t_s += 0.025;
+    r.vm.tick();
+  }
+  EXPECT_EQ(vel.count(), 1 + 10);
+  r.vm.keyReleased(DriveKey::forward);
+  const auto z = vel.last().at(0).value<transport::CmdVelocity>();
+  EXPECT_DOUBLE_EQ(z.v_mps, 0.0);
+  EXPECT_FALSE(z.deadman);
+  const int n = vel.count();
+  r.t_s += 1.0;
+  r.vm.tick();
+  EXPECT_EQ(vel.count(), n);  // silence after the one zero command
+}
+
+TEST(ViewModel, OverlaysOfGoalPathAndLidar) {
+  Rig r;
+  transport::NavStatus ns;
+  ns.state = "navigating";
+  ns.goal = {2.5, 0.5, 0.3};
+  r.vm.onNavStatus(ns);
+  transport::Path path;
+  for (int i = 0; i <= 10; ++i) {
+    path.poses.push_back({0.25 * i, 0.05 * i, 0.0});
+  }
+  r.vm.onPath(path);
+  r.vm.onScan(r.wallScan(3.0));
+  const auto o = r.vm.videoOverlays();
+  EXPECT_FALSE(o.goal_footprint.empty());
+  EXPECT_FALSE(o.goal_arrow.empty());
+  EXPECT_FALSE(o.path_ribbon.empty());
+  EXPECT_FALSE(o.lidar_px.empty());
+  // The lidar points of the wall project onto the wall's floor line.
+  const auto proj = r.projector();
+  for (const auto& px : o.lidar_px) {
+    const auto hit = proj.pixelToFloor(px);
+    if (hit.ok()) {
+      EXPECT_NEAR(hit.point_m.x(), 3.0, 0.01);
+    }
+  }
+  const auto m = r.vm.mapContent();
+  ASSERT_TRUE(m.goal);
+  EXPECT_NEAR(m.goal->x_m, 2.5, 1e-9);
+  EXPECT_EQ(m.path_m.size(), path.poses.size());
+  EXPECT_FALSE(m.lidar_m.empty());
+}

@@ -1,0 +1,212 @@
+// Real widgets on the offscreen platform: the video view and the main window.
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QKeyEvent>
+#include <QMouseEvent>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QTest>
+#include <cmath>
+
+#include "clickgo/console/main_window.hpp"
+#include "clickgo/console/video_view.hpp"
+#include "console_test_util.hpp"
+
+using namespace clickgo;
+using namespace clickgo::console;
+using clickgo::console::test::Rig;
+
+namespace {
+
+void sendMouse(QWidget* w, QEvent::Type type, const QPoint& pos) {
+  const Qt::MouseButton b = type == QEvent::MouseMove ? Qt::NoButton : Qt::LeftButton;
+  const Qt::MouseButtons held = type == QEvent::MouseButtonPress ? Qt::LeftButton : Qt::NoButton;
+  QMouseEvent ev(type, pos, w->mapToGlobal(pos), b, held, Qt::NoModifier);
+  QApplication::sendEvent(w, &ev);
+}
+
+void sendKey(QWidget* w, QEvent::Type type, int key, bool auto_repeat = false) {
+  QKeyEvent ev(type, key, Qt::NoModifier, QString(), auto_repeat);
+  QApplication::sendEvent(w, &ev);
+}
+
+/// Counts the pixels of exactly this colour (overlay line cores are drawn unblended).
+int countColour(const QImage& img, QRgb rgb) {
+  int n = 0;
+  for (int y = 0; y < img.height(); ++y) {
+    const auto* line = reinterpret_cast<const QRgb*>(img.constScanLine(y));
+    for (int x = 0; x < img.width(); ++x) {
+      n += (line[x] & 0xffffff) == (rgb & 0xffffff) ? 1 : 0;
+    }
+  }
+  return n;
+}
+
+/// The widget pixel that shows frame pixel (u, v) when a W x H frame is fitted in the view.
+QPoint widgetPixelFor(const QSize& view, int fw, int fh, double u, double v) {
+  const double s = std::min(view.width() / double(fw), view.height() / double(fh));
+  const double x0 = (view.width() - fw * s) / 2.0;
+  const double y0 = (view.height() - fh * s) / 2.0;
+  return {static_cast<int>(std::floor(x0 + (u + 0.5) * s)),
+          static_cast<int>(std::floor(y0 + (v + 0.5) * s))};
+}
+
+}  // namespace
+
+TEST(VideoView, ClickAtAnyWindowSizeBecomesTheRightFramePixel) {
+  Rig r;
+  VideoView view(&r.vm);
+  view.show();
+  QSignalSpy goals(&r.vm, &ConsoleViewModel::goalCommand);
+  const core::Pixel target = r.pixelOf(2.0, 0.4);
+  const int fw = r.robot.camera.width_px;
+  const int fh = r.robot.camera.height_px;
+  int expected = 0;
+  for (const QSize size : {QSize(640, 480), QSize(1280, 720), QSize(500, 900), QSize(333, 250),
+                           QSize(1920, 1080)}) {
+    view.resize(size);
+    const QPoint at = widgetPixelFor(size, fw, fh, target.u, target.v);
+    sendMouse(&view, QEvent::MouseMove, at);
+    sendMouse(&view, QEvent::MouseButtonPress, at);
+    sendMouse(&view, QEvent::MouseButtonRelease, at);
+    ASSERT_EQ(goals.count(), ++expected) << size.width() << "x" << size.height();
+    const auto g = goals.last().at(0).value<transport::CmdGoal>();
+    const double s = std::min(size.width() / double(fw), size.height() / double(fh));
+    const double tol = 0.5 / s + 1e-6;  // one widget pixel is 1/s frame pixels
+    EXPECT_NEAR(g.u_px, target.u, tol) << size.width() << "x" << size.height();
+    EXPECT_NEAR(g.v_px, target.v, tol) << size.width() << "x" << size.height();
+    r.advance(0.05);
+  }
+  // Clicks on the black bars are not clicks on the picture.
+  view.resize(1200, 400);
+  sendMouse(&view, QEvent::MouseButtonPress, {5, 200});
+  sendMouse(&view, QEvent::MouseButtonRelease, {5, 200});
+  EXPECT_EQ(goals.count(), expected);
+}
+
+TEST(VideoView, HoverShowsGreenOrRedFootprintWithTheReason) {
+  Rig r;
+  r.vm.onScan(r.wallScan(2.5));
+  VideoView view(&r.vm);
+  view.resize(640, 480);  // scale 1: frame pixel k at widget pixel k
+  view.show();
+  const QRgb green = qRgb(0, 220, 90);
+  const QRgb red = qRgb(255, 60, 60);
+  struct Case {
+    core::Pixel px;
+    core::Refusal expected;
+  };
+  const auto far_px = r.projector().floorToPixel({r.robot.max_range_m + 1.0, 0.0}).pixel;
+  for (const Case& c : {Case{r.pixelOf(1.5, 0.0), core::Refusal::none},
+                        Case{{320.0, 2.0}, core::Refusal::above_horizon},
+                        Case{far_px, core::Refusal::beyond_range},
+                        Case{r.pixelOf(3.2, 0.0), core::Refusal::on_obstacle}}) {
+    sendMouse(&view, QEvent::MouseMove,
+              QPoint(static_cast<int>(std::lround(c.px.u)), static_cast<int>(std::lround(c.px.v))));
+    EXPECT_EQ(r.vm.hover().hit.refusal, c.expected) << core::refusalCode(c.expected);
+    const QImage img = view.grab().toImage().convertToFormat(QImage::Format_RGB32);
+    const auto o = r.vm.videoOverlays();
+    if (c.expected == core::Refusal::none) {
+      EXPECT_GT(countColour(img, green), 50);
+      EXPECT_EQ(countColour(img, red), 0);
+      EXPECT_EQ(o.hover_text, "Click to drive here");
+    } else {
+      EXPECT_GT(countColour(img, red), 20);  // the footprint outline or the label's edge
+      EXPECT_EQ(countColour(img, green), 0);
+      EXPECT_EQ(o.hover_text,
+                core::refusalMessage(c.expected, r.robot.max_range_m));  // words, not colour
+    }
+  }
+  sendMouse(&view, QEvent::MouseMove, {-5, -5});
+  QEvent leave(QEvent::Leave);
+  QApplication::sendEvent(&view, &leave);
+  EXPECT_FALSE(r.vm.hover().active);
+}
+
+TEST(VideoView, LostLinkShowsTheBanner) {
+  Rig r;
+  VideoView view(&r.vm);
+  view.resize(800, 600);
+  view.show();
+  const QRgb banner_line = qRgb(255, 200, 0);
+  EXPECT_EQ(countColour(view.grab().toImage().convertToFormat(QImage::Format_RGB32), banner_line),
+            0);
+  r.t_s += 3.0;  // no heartbeat, no frame
+  r.vm.tick();
+  EXPECT_EQ(r.vm.linkState(), LinkState::lost);
+  const QImage img = view.grab().toImage().convertToFormat(QImage::Format_RGB32);
+  EXPECT_GT(countColour(img, banner_line), 400);  // the banner's underline across the view
+  EXPECT_TRUE(r.vm.bannerText().contains("lost"));
+}
+
+TEST(MainWindow, KeysSwitchModesAndProduceCommands) {
+  Rig r;
+  MainWindow w(&r.vm);
+  w.show();
+  EXPECT_TRUE(w.windowTitle().startsWith("ClickGo"));
+  EXPECT_EQ(r.vm.mode(), Mode::click);
+  QSignalSpy vel(&r.vm, &ConsoleViewModel::velocityCommand);
+  QSignalSpy ctl(&r.vm, &ConsoleViewModel::controlCommand);
+  QWidget* target = w.videoView();
+
+  sendKey(target, QEvent::KeyPress, Qt::Key_Up);
+  EXPECT_EQ(r.vm.mode(), Mode::joystick);
+  EXPECT_TRUE(w.modeButton()->text().contains("JOYSTICK"));
+  ASSERT_GE(vel.count(), 1);
+  auto v = vel.last().at(0).value<transport::CmdVelocity>();
+  EXPECT_GT(v.v_mps, 0.0);
+  EXPECT_DOUBLE_EQ(v.w_radps, 0.0);
+  EXPECT_TRUE(v.deadman);
+  // X11 auto-repeat: release+press pairs marked auto-repeat must not stop the robot.
+  for (int i = 0; i < 5; ++i) {
+    sendKey(target, QEvent::KeyRelease, Qt::Key_Up, true);
+    sendKey(target, QEvent::KeyPress, Qt::Key_Up, true);
+  }
+  for (const auto& args : vel) {
+    EXPECT_TRUE(args.at(0).value<transport::CmdVelocity>().deadman);
+  }
+  sendKey(target, QEvent::KeyPress, Qt::Key_A);  // W/A/S/D too: add a left turn
+  v = vel.last().at(0).value<transport::CmdVelocity>();
+  EXPECT_GT(v.w_radps, 0.0);
+  sendKey(target, QEvent::KeyRelease, Qt::Key_A);
+  sendKey(target, QEvent::KeyRelease, Qt::Key_Up);
+  v = vel.last().at(0).value<transport::CmdVelocity>();
+  EXPECT_DOUBLE_EQ(v.v_mps, 0.0);
+  EXPECT_DOUBLE_EQ(v.w_radps, 0.0);
+  EXPECT_FALSE(v.deadman);
+
+  ctl.clear();
+  sendKey(target, QEvent::KeyPress, Qt::Key_Tab);
+  sendKey(target, QEvent::KeyRelease, Qt::Key_Tab);
+  EXPECT_EQ(r.vm.mode(), Mode::click);
+  EXPECT_TRUE(w.modeButton()->text().contains("CLICK"));
+  sendKey(target, QEvent::KeyPress, Qt::Key_Space);
+  sendKey(target, QEvent::KeyPress, Qt::Key_Escape);
+  sendKey(target, QEvent::KeyPress, Qt::Key_PageDown);
+  std::vector<transport::CmdControl> got;
+  for (const auto& args : ctl) {
+    got.push_back(args.at(0).value<transport::CmdControl>());
+  }
+  ASSERT_EQ(got.size(), 4u);
+  EXPECT_EQ(got[0].command, transport::CmdControl::Command::set_mode);
+  EXPECT_EQ(got[0].mode, "click");
+  EXPECT_EQ(got[1].command, transport::CmdControl::Command::stop);
+  EXPECT_EQ(got[2].command, transport::CmdControl::Command::cancel);
+  EXPECT_EQ(got[3].command, transport::CmdControl::Command::set_joints);
+  EXPECT_DOUBLE_EQ(got[3].joints_deg.at("tilt"), r.robot.joints_deg.at("tilt") + 5.0);
+}
+
+TEST(MainWindow, LosingFocusWhileDrivingSendsTheZeroCommand) {
+  Rig r;
+  MainWindow w(&r.vm);
+  w.show();
+  QSignalSpy vel(&r.vm, &ConsoleViewModel::velocityCommand);
+  sendKey(w.videoView(), QEvent::KeyPress, Qt::Key_Down);
+  ASSERT_GE(vel.count(), 1);
+  EXPECT_LT(vel.last().at(0).value<transport::CmdVelocity>().v_mps, 0.0);
+  r.vm.releaseAllKeys();  // what the window does on deactivation
+  const auto z = vel.last().at(0).value<transport::CmdVelocity>();
+  EXPECT_DOUBLE_EQ(z.v_mps, 0.0);
+  EXPECT_FALSE(z.deadman);
+}

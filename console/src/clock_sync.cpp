@@ -41,8 +41,9 @@ double ClockSync::offsetS() const {
   if (samples_.empty()) {
     return 0.0;
   }
-  const auto best = std::min_element(samples_.begin(), samples_.end(),
-                                     [](const auto& a, const auto& b) { return a.rtt_s < b.rtt_s; });
+  const auto best =
+      std::min_element(samples_.begin(), samples_.end(),
+                       [](const auto& a, const auto& b) { return a.rtt_s < b.rtt_s; });
   return best->offset_s;
 }
 
@@ -57,8 +58,8 @@ transport::Heartbeat HeartbeatExchange::makeHeartbeat(double now_s) {
   return hb;
 }
 
-std::optional<LinkSample> HeartbeatExchange::onReceive(const transport::Heartbeat& hb,
-                                                       double now_s, bool* from_peer) {
+std::optional<LinkSample> HeartbeatExchange::onReceive(const transport::Heartbeat& hb, double now_s,
+                                                       bool* from_peer) {
   if (from_peer != nullptr) {
     *from_peer = false;
   }

@@ -13,8 +13,7 @@ namespace clickgo::console {
 
 namespace {
 double systemNow() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
 std::string makeConsoleId() {
@@ -64,7 +63,9 @@ DdsBridge::DdsBridge(BridgeOptions options, ClockFn clock, QObject* parent)
   registerConsoleMetaTypes();
 }
 
-DdsBridge::~DdsBridge() { shutdown(); }
+DdsBridge::~DdsBridge() {
+  shutdown();
+}
 
 void DdsBridge::start() {
   try {
@@ -291,9 +292,13 @@ DdsBridge::Threaded::Threaded(BridgeOptions options, ClockFn clock)
   QObject::connect(thread_.get(), &QThread::started, bridge_, &DdsBridge::start);
 }
 
-DdsBridge::Threaded::~Threaded() { stop(); }
+DdsBridge::Threaded::~Threaded() {
+  stop();
+}
 
-void DdsBridge::Threaded::start() { thread_->start(); }
+void DdsBridge::Threaded::start() {
+  thread_->start();
+}
 
 void DdsBridge::Threaded::stop() {
   if (bridge_ == nullptr) {

@@ -42,7 +42,9 @@ void DriveInput::setGamepad(bool deadman, double stick_x, double stick_y) {
   pad_y_ = y;
 }
 
-bool DriveInput::active() const { return !keys_.empty() || pad_deadman_; }
+bool DriveInput::active() const {
+  return !keys_.empty() || pad_deadman_;
+}
 
 DriveCommand DriveInput::command() const {
   DriveCommand c;
@@ -51,8 +53,8 @@ DriveCommand DriveInput::command() const {
   }
   c.deadman = true;
   if (!keys_.empty()) {
-    const int fwd = (keys_.count(DriveKey::forward) ? 1 : 0) -
-                    (keys_.count(DriveKey::backward) ? 1 : 0);
+    const int fwd =
+        (keys_.count(DriveKey::forward) ? 1 : 0) - (keys_.count(DriveKey::backward) ? 1 : 0);
     const int turn = (keys_.count(DriveKey::left) ? 1 : 0) - (keys_.count(DriveKey::right) ? 1 : 0);
     c.v_mps = fwd * limits_.v_mps;
     c.w_radps = turn * limits_.w_radps;

@@ -4,8 +4,7 @@
 
 namespace clickgo::console {
 
-FrameLayout fitFrame(int widget_width, int widget_height, int frame_width_px,
-                     int frame_height_px) {
+FrameLayout fitFrame(int widget_width, int widget_height, int frame_width_px, int frame_height_px) {
   FrameLayout l;
   l.frame_width_px = frame_width_px;
   l.frame_height_px = frame_height_px;
@@ -20,7 +19,9 @@ FrameLayout fitFrame(int widget_width, int widget_height, int frame_width_px,
   return l;
 }
 
-core::Pixel widgetPixelCentre(int ix, int iy) { return {ix + 0.5, iy + 0.5}; }
+core::Pixel widgetPixelCentre(int ix, int iy) {
+  return {ix + 0.5, iy + 0.5};
+}
 
 std::optional<core::Pixel> widgetToFrame(const FrameLayout& layout, const core::Pixel& widget) {
   if (!layout.valid()) {

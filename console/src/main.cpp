@@ -1,4 +1,6 @@
 // clickgo-console: the operator console (SPEC §4). All logic is in clickgo_console_lib.
 #include "clickgo/console/console_app.hpp"
 
-int main(int argc, char** argv) { return clickgo::console::runConsole(argc, argv); }
+int main(int argc, char** argv) {
+  return clickgo::console::runConsole(argc, argv);
+}

@@ -29,13 +29,20 @@ QPushButton* bigButton(const QString& text, QWidget* parent) {
 }
 
 QString navStateWords(const std::string& state) {
-  if (state == "idle") return QObject::tr("Idle");
-  if (state == "navigating") return QObject::tr("Driving to the goal");
-  if (state == "aligning") return QObject::tr("Turning at the goal");
-  if (state == "arrived") return QObject::tr("Arrived");
-  if (state == "failed") return QObject::tr("Could not get there");
-  if (state == "cancelled") return QObject::tr("Goal cancelled");
-  if (state == "suspended") return QObject::tr("Paused (link lost)");
+  if (state == "idle")
+    return QObject::tr("Idle");
+  if (state == "navigating")
+    return QObject::tr("Driving to the goal");
+  if (state == "aligning")
+    return QObject::tr("Turning at the goal");
+  if (state == "arrived")
+    return QObject::tr("Arrived");
+  if (state == "failed")
+    return QObject::tr("Could not get there");
+  if (state == "cancelled")
+    return QObject::tr("Goal cancelled");
+  if (state == "suspended")
+    return QObject::tr("Paused (link lost)");
   return QString::fromStdString(state);
 }
 
@@ -131,7 +138,9 @@ MainWindow::MainWindow(ConsoleViewModel* model, QWidget* parent)
   refresh();
 }
 
-MainWindow::~MainWindow() { qApp->removeEventFilter(this); }
+MainWindow::~MainWindow() {
+  qApp->removeEventFilter(this);
+}
 
 void MainWindow::restoreSettings() {
   QSettings s;
@@ -294,9 +303,9 @@ void MainWindow::rebuildPicker() {
   if (!same) {
     picker_->clear();
     for (const auto& r : robots) {
-      picker_->addItem(QString::fromStdString(r.name.empty() ? r.robot_id
-                                                             : r.name + " (" + r.robot_id + ")"),
-                       QString::fromStdString(r.robot_id));
+      picker_->addItem(
+          QString::fromStdString(r.name.empty() ? r.robot_id : r.name + " (" + r.robot_id + ")"),
+          QString::fromStdString(r.robot_id));
     }
   }
   const int idx = picker_->findData(model_->connectedRobotId());

@@ -22,7 +22,9 @@ void MiniMap::paintEvent(QPaintEvent*) {
   const double ppm = 0.5 * side / range_m_;
   const QPointF c(width() / 2.0, height() / 2.0);
   // Base frame (x forward, y left) -> screen, robot facing up.
-  auto map = [&](const Eigen::Vector2d& m) { return QPointF(c.x() - m.y() * ppm, c.y() - m.x() * ppm); };
+  auto map = [&](const Eigen::Vector2d& m) {
+    return QPointF(c.x() - m.y() * ppm, c.y() - m.x() * ppm);
+  };
 
   // 1 m grid, aligned with the robot.
   p.setPen(QPen(QColor(200, 200, 195), 1));
@@ -60,7 +62,8 @@ void MiniMap::paintEvent(QPaintEvent*) {
     p.setBrush(QColor(255, 215, 0, 120));
     p.drawPolygon(fp);
     const Eigen::Vector2d at(g.x_m, g.y_m);
-    const Eigen::Vector2d tip = at + 0.5 * Eigen::Vector2d(std::cos(g.yaw_rad), std::sin(g.yaw_rad));
+    const Eigen::Vector2d tip =
+        at + 0.5 * Eigen::Vector2d(std::cos(g.yaw_rad), std::sin(g.yaw_rad));
     p.setPen(QPen(QColor(120, 90, 0), 3, Qt::SolidLine, Qt::RoundCap));
     p.drawLine(map(at), map(tip));
   }

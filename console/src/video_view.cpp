@@ -151,8 +151,8 @@ void VideoView::paintEvent(QPaintEvent*) {
       QString text = QString::fromStdString(o.hover_text);
       if (o.hover_ok) {
         const auto& hit = model_->hover().hit;
-        text = QStringLiteral("\u2714 ") + tr("Click to drive here (%1 m)")
-                                               .arg(hit.point_m.norm(), 0, 'f', 1);
+        text = QStringLiteral("\u2714 ") +
+               tr("Click to drive here (%1 m)").arg(hit.point_m.norm(), 0, 'f', 1);
       } else {
         text = QStringLiteral("\u2716 ") + text;
       }
@@ -223,10 +223,10 @@ void VideoView::mouseReleaseEvent(QMouseEvent* event) {
   if (!px) {
     // Released outside the picture: clamp to its border so the drag still counts.
     const FrameLayout l = layout();
-    const double u = std::clamp((event->pos().x() + 0.5 - l.x) / l.scale - 0.5, 0.0,
-                                l.frame_width_px - 1.0);
-    const double v = std::clamp((event->pos().y() + 0.5 - l.y) / l.scale - 0.5, 0.0,
-                                l.frame_height_px - 1.0);
+    const double u =
+        std::clamp((event->pos().x() + 0.5 - l.x) / l.scale - 0.5, 0.0, l.frame_width_px - 1.0);
+    const double v =
+        std::clamp((event->pos().y() + 0.5 - l.y) / l.scale - 0.5, 0.0, l.frame_height_px - 1.0);
     px = core::Pixel{u, v};
   }
   model_->releaseAt(*px);

@@ -9,8 +9,7 @@ namespace clickgo::console {
 
 namespace {
 double systemNow() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 }  // namespace
 
@@ -31,7 +30,9 @@ void registerConsoleMetaTypes() {
   (void)done;
 }
 
-const char* modeName(Mode m) { return m == Mode::click ? "click" : "joystick"; }
+const char* modeName(Mode m) {
+  return m == Mode::click ? "click" : "joystick";
+}
 
 ConsoleViewModel::ConsoleViewModel(ClockFn clock, ViewModelOptions options, QObject* parent)
     : QObject(parent), clock_(clock ? std::move(clock) : ClockFn(systemNow)), options_(options) {
@@ -42,7 +43,9 @@ ConsoleViewModel::ConsoleViewModel(ClockFn clock, ViewModelOptions options, QObj
   connect(&timer_, &QTimer::timeout, this, &ConsoleViewModel::tick);
 }
 
-void ConsoleViewModel::start() { timer_.start(); }
+void ConsoleViewModel::start() {
+  timer_.start();
+}
 
 // ---------------------------------------------------------------- state
 
@@ -80,8 +83,8 @@ std::optional<double> ConsoleViewModel::videoLatencyS() const {
 }
 
 bool ConsoleViewModel::goalActive() const {
-  return has_nav_ && (nav_.state == "navigating" || nav_.state == "aligning" ||
-                      nav_.state == "suspended");
+  return has_nav_ &&
+         (nav_.state == "navigating" || nav_.state == "aligning" || nav_.state == "suspended");
 }
 
 QString ConsoleViewModel::bannerText() const {
@@ -162,8 +165,8 @@ void ConsoleViewModel::onScan(const transport::Scan& s) {
 }
 
 void ConsoleViewModel::onNavStatus(const transport::NavStatus& s) {
-  const bool new_refusal = !s.refusal.empty() && (s.goal_id != nav_.goal_id || !has_nav_ ||
-                                                  s.refusal != nav_.refusal);
+  const bool new_refusal =
+      !s.refusal.empty() && (s.goal_id != nav_.goal_id || !has_nav_ || s.refusal != nav_.refusal);
   nav_ = s;
   has_nav_ = true;
   if (new_refusal) {
@@ -310,8 +313,9 @@ bool ConsoleViewModel::clickAt(const core::Pixel& frame_px, std::optional<double
   const core::FloorHit hit = core::checkClick(*proj, frame_px, scan ? &*scan : nullptr,
                                               robot_.robot.footprint_m, hover_.yaw_rad);
   if (!hit.ok()) {
-    postNotice(tr("Not sent: %1").arg(
-        QString::fromStdString(core::refusalMessage(hit.refusal, robot_.robot.max_range_m))));
+    postNotice(tr("Not sent: %1")
+                   .arg(QString::fromStdString(
+                       core::refusalMessage(hit.refusal, robot_.robot.max_range_m))));
     return false;
   }
   transport::CmdGoal g;
@@ -376,8 +380,8 @@ void ConsoleViewModel::sendDrive(const DriveCommand& c) {
   emit velocityCommand(cmd);
 }
 
-void ConsoleViewModel::sendControl(transport::CmdControl::Command command,
-                                   const std::string& mode, const core::JointValues& joints) {
+void ConsoleViewModel::sendControl(transport::CmdControl::Command command, const std::string& mode,
+                                   const core::JointValues& joints) {
   transport::CmdControl c;
   c.stamp_s = clock_();
   c.seq = ++ctl_seq_;
@@ -413,7 +417,9 @@ void ConsoleViewModel::setMode(Mode m) {
   emit changed();
 }
 
-void ConsoleViewModel::toggleMode() { setMode(mode_ == Mode::click ? Mode::joystick : Mode::click); }
+void ConsoleViewModel::toggleMode() {
+  setMode(mode_ == Mode::click ? Mode::joystick : Mode::click);
+}
 
 void ConsoleViewModel::tilt(double delta_deg) {
   if (joints_cmd_.empty() && has_robot_) {

@@ -25,7 +25,8 @@ std::vector<core::Polygon2D> floorArrow(const Eigen::Vector2d& at, double yaw_ra
   const Eigen::Vector2d tip = at + length_m * dir;
   const double head = 0.35 * length_m;
   auto side = [&](double a) {
-    return Eigen::Vector2d(tip + head * Eigen::Vector2d(std::cos(yaw_rad + a), std::sin(yaw_rad + a)));
+    return Eigen::Vector2d(tip +
+                           head * Eigen::Vector2d(std::cos(yaw_rad + a), std::sin(yaw_rad + a)));
   };
   return {{at, tip}, {side(2.5), tip, side(-2.5)}};
 }
@@ -77,11 +78,11 @@ void ConsoleViewModel::hoverAt(const core::Pixel& frame_px) {
     emit changed();
     return;
   }
-  hover_.yaw_rad = (pressing_ && drag_heading_) ? *drag_heading_
-                                                : defaultHeadingInShownFrame().value_or(0.0);
+  hover_.yaw_rad =
+      (pressing_ && drag_heading_) ? *drag_heading_ : defaultHeadingInShownFrame().value_or(0.0);
   const auto scan = scanInShownFrame();
-  hover_.hit = core::checkClick(*proj, frame_px, scan ? &*scan : nullptr,
-                                robot_.robot.footprint_m, hover_.yaw_rad);
+  hover_.hit = core::checkClick(*proj, frame_px, scan ? &*scan : nullptr, robot_.robot.footprint_m,
+                                hover_.yaw_rad);
   emit changed();
 }
 
@@ -107,9 +108,8 @@ VideoOverlays ConsoleViewModel::videoOverlays() const {
       if (!std::isfinite(r) || r <= 0.0 || r >= scan->range_max_m) {
         continue;
       }
-      const Eigen::Vector2d p =
-          scan->origin_m + r * Eigen::Vector2d(std::cos(scan->angles_rad[i]),
-                                               std::sin(scan->angles_rad[i]));
+      const Eigen::Vector2d p = scan->origin_m + r * Eigen::Vector2d(std::cos(scan->angles_rad[i]),
+                                                                     std::sin(scan->angles_rad[i]));
       const core::PixelHit px = proj->floorToPixel(p);
       if (px.ok()) {
         o.lidar_px.push_back(px.pixel);

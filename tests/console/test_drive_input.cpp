@@ -26,7 +26,7 @@ TEST(DriveInput, SteadyRateWhileHeldAndOneZeroOnRelease) {
       ++sent;
     }
   }
-  EXPECT_EQ(sent, 20);  // 20 Hz over 0.95 s of 10 ms ticks from t = 0.05
+  EXPECT_EQ(sent, 20);                        // 20 Hz over 0.95 s of 10 ms ticks from t = 0.05
   EXPECT_FALSE(in.press(DriveKey::forward));  // auto-repeat style duplicate: no change
   EXPECT_TRUE(in.release(DriveKey::forward));
   c = in.update(1.001);

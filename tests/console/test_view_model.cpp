@@ -137,8 +137,8 @@ TEST(ViewModel, JoystickKeysCancelAGoalAndSwitchMode) {
   for (const auto& args : ctl) {
     const auto c = args.at(0).value<transport::CmdControl>();
     cancelled = cancelled || c.command == transport::CmdControl::Command::cancel;
-    mode_set = mode_set || (c.command == transport::CmdControl::Command::set_mode &&
-                            c.mode == "joystick");
+    mode_set =
+        mode_set || (c.command == transport::CmdControl::Command::set_mode && c.mode == "joystick");
   }
   EXPECT_TRUE(cancelled);
   EXPECT_TRUE(mode_set);

@@ -63,8 +63,8 @@ TEST(VideoView, ClickAtAnyWindowSizeBecomesTheRightFramePixel) {
   const int fw = r.robot.camera.width_px;
   const int fh = r.robot.camera.height_px;
   int expected = 0;
-  for (const QSize size : {QSize(640, 480), QSize(1280, 720), QSize(500, 900), QSize(333, 250),
-                           QSize(1920, 1080)}) {
+  for (const QSize size :
+       {QSize(640, 480), QSize(1280, 720), QSize(500, 900), QSize(333, 250), QSize(1920, 1080)}) {
     view.resize(size);
     const QPoint at = widgetPixelFor(size, fw, fh, target.u, target.v);
     sendMouse(&view, QEvent::MouseMove, at);
@@ -98,10 +98,10 @@ TEST(VideoView, HoverShowsGreenOrRedFootprintWithTheReason) {
     core::Refusal expected;
   };
   const auto far_px = r.projector().floorToPixel({r.robot.max_range_m + 1.0, 0.0}).pixel;
-  for (const Case& c : {Case{r.pixelOf(1.5, 0.0), core::Refusal::none},
-                        Case{{320.0, 2.0}, core::Refusal::above_horizon},
-                        Case{far_px, core::Refusal::beyond_range},
-                        Case{r.pixelOf(3.2, 0.0), core::Refusal::on_obstacle}}) {
+  for (const Case& c :
+       {Case{r.pixelOf(1.5, 0.0), core::Refusal::none},
+        Case{{320.0, 2.0}, core::Refusal::above_horizon}, Case{far_px, core::Refusal::beyond_range},
+        Case{r.pixelOf(3.2, 0.0), core::Refusal::on_obstacle}}) {
     sendMouse(&view, QEvent::MouseMove,
               QPoint(static_cast<int>(std::lround(c.px.u)), static_cast<int>(std::lround(c.px.v))));
     EXPECT_EQ(r.vm.hover().hit.refusal, c.expected) << core::refusalCode(c.expected);

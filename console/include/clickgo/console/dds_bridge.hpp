@@ -31,7 +31,7 @@ namespace clickgo::console {
 struct BridgeOptions {
   int domain_id = 0;
   std::string security_dir;
-  std::string robot_id;          ///< connect to this robot at start (else wait for a pick)
+  std::string robot_id;  ///< connect to this robot at start (else wait for a pick)
   bool loopback_only = false;
   double heartbeat_period_s = 0.2;
 };

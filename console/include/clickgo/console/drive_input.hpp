@@ -21,9 +21,9 @@ struct DriveCommand {
 };
 
 struct DriveLimits {
-  double v_mps = 0.3;     ///< speed for a held forward/backward key (full stick)
-  double w_radps = 0.9;   ///< turn rate for a held left/right key (full stick)
-  double period_s = 0.05; ///< command period while held (20 Hz)
+  double v_mps = 0.3;      ///< speed for a held forward/backward key (full stick)
+  double w_radps = 0.9;    ///< turn rate for a held left/right key (full stick)
+  double period_s = 0.05;  ///< command period while held (20 Hz)
   double stick_deadzone = 0.15;
 };
 

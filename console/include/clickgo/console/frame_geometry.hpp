@@ -26,8 +26,7 @@ struct FrameLayout {
 };
 
 /// @brief Fits a frame, whole and with its aspect kept, centred in a widget.
-FrameLayout fitFrame(int widget_width, int widget_height, int frame_width_px,
-                     int frame_height_px);
+FrameLayout fitFrame(int widget_width, int widget_height, int frame_width_px, int frame_height_px);
 
 /// @brief The continuous point at the centre of integer widget pixel (ix, iy).
 core::Pixel widgetPixelCentre(int ix, int iy);

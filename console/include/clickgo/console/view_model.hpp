@@ -30,10 +30,10 @@ enum class LinkState { waiting, up, lost };
 const char* modeName(Mode m);
 
 struct ViewModelOptions {
-  double link_lost_s = 1.0;     ///< no heartbeat for this long -> link lost
-  double video_lost_s = 1.0;    ///< no frame for this long -> video lost
-  double tilt_step_deg = 5.0;   ///< Page Up / Page Down step
-  double drag_min_m = 0.15;     ///< a drag shorter than this on the floor sets no heading
+  double link_lost_s = 1.0;    ///< no heartbeat for this long -> link lost
+  double video_lost_s = 1.0;   ///< no frame for this long -> video lost
+  double tilt_step_deg = 5.0;  ///< Page Up / Page Down step
+  double drag_min_m = 0.15;    ///< a drag shorter than this on the floor sets no heading
   double path_half_width_m = 0.12;
   double joystick_speed_fraction = 0.6;  ///< keys drive at this fraction of the limits
 };
@@ -54,9 +54,9 @@ struct VideoOverlays {
   core::Pixel hover_pixel;
   bool hover_active = false;
   core::PixelPolylines goal_footprint;
-  core::PixelPolylines goal_arrow;  ///< shaft and head of the final heading
-  core::PixelPolylines drag_arrow;  ///< heading being set by a drag
-  core::PixelPolylines path_ribbon; ///< closed outline(s) of the ribbon
+  core::PixelPolylines goal_arrow;   ///< shaft and head of the final heading
+  core::PixelPolylines drag_arrow;   ///< heading being set by a drag
+  core::PixelPolylines path_ribbon;  ///< closed outline(s) of the ribbon
   core::PixelPolylines path_centre;
   std::vector<core::Pixel> lidar_px;
 };

@@ -1,9 +1,16 @@
 # Transport tests: real Fast DDS participants on private domains 100..149, loopback only.
+add_executable(transport_peer transport_peer.cpp)
+target_link_libraries(transport_peer PRIVATE clickgo::transport clickgo_warnings)
+
 add_executable(test_transport
   test_exchange.cpp
   test_qos.cpp
-  test_node.cpp)
+  test_node.cpp
+  test_process.cpp)
 target_link_libraries(test_transport PRIVATE clickgo::transport GTest::gtest_main clickgo_warnings)
+target_compile_definitions(test_transport PRIVATE
+  CLICKGO_TRANSPORT_PEER="$<TARGET_FILE:transport_peer>")
+add_dependencies(test_transport transport_peer)
 gtest_discover_tests(test_transport
   PROPERTIES ENVIRONMENT "SKIP_DEFAULT_XML=1" LABELS transport TIMEOUT 60
   DISCOVERY_TIMEOUT 30)

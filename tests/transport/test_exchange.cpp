@@ -29,8 +29,7 @@ M roundTrip(Node& from, Node& to, const M& sent) {
   Mailbox<M> box;
   auto reader = to.createReader<M>(box.callbacks());
   auto writer = from.createWriter<M>();
-  EXPECT_TRUE(waitUntil([&] { return writer->matchedReaders() > 0; }))
-      << topicName(TopicOf<M>::id);
+  EXPECT_TRUE(waitUntil([&] { return writer->matchedReaders() > 0; })) << topicName(TopicOf<M>::id);
   EXPECT_TRUE(writeUntilReceived(*writer, sent, box)) << topicName(TopicOf<M>::id);
   const auto got = box.samples();
   return got.empty() ? M{} : got.front();
@@ -155,7 +154,9 @@ TEST_F(Exchange, RobotDescription) {
 
 TEST_F(Exchange, OdometryKeepsNonFiniteValues) {
   // Validation is the receiver's job: a NaN or an infinity travels as it is.
-  Odometry a{12.5, {3.0, -4.0, 1.25}, std::numeric_limits<double>::quiet_NaN(),
+  Odometry a{12.5,
+             {3.0, -4.0, 1.25},
+             std::numeric_limits<double>::quiet_NaN(),
              std::numeric_limits<double>::infinity()};
   const auto b = roundTrip(agent_, console_, a);
   EXPECT_DOUBLE_EQ(b.stamp_s, a.stamp_s);
@@ -192,7 +193,7 @@ TEST_F(Exchange, Scan) {
 }
 
 TEST_F(Exchange, NavStatus) {
-  NavStatus a{7.5, 42, "failed", "blocked by an obstacle", "unreachable", {1.0, 2.0, 0.5},
+  NavStatus a{7.5,  42,     "failed", "blocked by an obstacle", "unreachable", {1.0, 2.0, 0.5},
               1.25, "click"};
   const auto b = roundTrip(agent_, console_, a);
   EXPECT_DOUBLE_EQ(b.stamp_s, a.stamp_s);

@@ -71,11 +71,11 @@ TEST(NodeOptions, PerRobotTopicsNeedARobotId) {
 }
 
 TEST(NodeOptions, MissingSecurityFileIsNamed) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("clickgo_sec_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("clickgo_sec_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  for (const char* f : {"identity_ca.pem", "cert.pem", "key.pem", "permissions_ca.pem",
-                        "governance.p7s"}) {
+  for (const char* f :
+       {"identity_ca.pem", "cert.pem", "key.pem", "permissions_ca.pem", "governance.p7s"}) {
     std::ofstream(dir / f) << "x";
   }
   auto o = loopbackOptions(23, "webot_1");

@@ -20,7 +20,7 @@ struct Limits {
   static constexpr std::size_t kMaxJpegBytes = 4u << 20;
   static constexpr std::size_t kMaxBeams = 10000;
   static constexpr std::size_t kMaxPathPoses = 100000;
-  static constexpr std::size_t kMaxListItems = 256;  ///< joints, capabilities, chain rows
+  static constexpr std::size_t kMaxListItems = 256;          ///< joints, capabilities, chain rows
   static constexpr std::size_t kMaxFootprintVertices = 256;  ///< bound in telemetry.idl
   static constexpr std::size_t kMaxDescriptionItems = 32;    ///< chain, joints: telemetry.idl
   static constexpr std::size_t kMaxStringBytes = 4096;

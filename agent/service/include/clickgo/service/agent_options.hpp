@@ -1,0 +1,44 @@
+#pragma once
+/// @file agent_options.hpp
+/// @brief The clickgo-agent command line of SPEC §3.
+
+#include <optional>
+#include <string>
+
+namespace clickgo::service {
+
+/// @brief Everything the agent needs to start.
+struct AgentOptions {
+  std::string robot_file;        ///< --robot FILE (or a preset name in resources/robots)
+  std::string world_file;        ///< --world FILE (or a world name in resources/worlds)
+  std::string hardware_file;     ///< --hardware FILE (not supported yet)
+  std::string robot_id;          ///< --robot-id ID, default: the robot's name
+  int domain_id = 0;             ///< --domain N, 0..232
+  std::string security_dir;      ///< --security DIR
+  bool log_json = false;         ///< --log-json
+  double realtime_factor = 1.0;  ///< --realtime-factor F (> 0)
+  // Not on the command line (tests, tools):
+  bool loopback_only = false;
+  double participant_lease_s = 2.0;
+  std::string navigator_ini;  ///< empty = resources/nav/reactive.ini
+  int jpeg_quality = 80;
+};
+
+/// @brief Result of parsing: options, or an exit code and a message.
+struct ParsedArgs {
+  std::optional<AgentOptions> options;
+  int exit_code = 0;    ///< 0 for --help, 2 for bad usage or unsupported options
+  std::string message;  ///< help text or the error
+};
+
+/// @brief Parses argv. --hardware is refused ("not supported yet", exit 2), a domain above
+/// 232 or a non-positive realtime factor too.
+ParsedArgs parseAgentArgs(int argc, const char* const* argv);
+
+/// @brief Resolves a robot or world argument: an existing file as given, otherwise
+/// `<resources>/<kind>/<name>.yaml` when it exists; otherwise the argument unchanged.
+std::string resolveResource(const std::string& arg, const std::string& kind);
+/// @brief The resources directory (env CLICKGO_RESOURCES, else the source tree's).
+std::string resourceDir();
+
+}  // namespace clickgo::service

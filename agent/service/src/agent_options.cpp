@@ -1,0 +1,77 @@
+#include "clickgo/service/agent_options.hpp"
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+namespace clickgo::service {
+
+std::string resourceDir() {
+  if (const char* env = std::getenv("CLICKGO_RESOURCES"); env != nullptr && *env != '\0') {
+    return env;
+  }
+  return CLICKGO_RESOURCE_DIR;
+}
+
+std::string resolveResource(const std::string& arg, const std::string& kind) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (arg.empty() || fs::exists(arg, ec)) {
+    return arg;
+  }
+  const fs::path candidate = fs::path(resourceDir()) / kind / (arg + ".yaml");
+  if (fs::exists(candidate, ec)) {
+    return candidate.string();
+  }
+  return arg;
+}
+
+ParsedArgs parseAgentArgs(int argc, const char* const* argv) {
+  ParsedArgs result;
+  AgentOptions o;
+  CLI::App app{"clickgo-agent: the ClickGo robot service (simulator or hardware)", "clickgo-agent"};
+  app.add_option("--robot", o.robot_file, "Robot file (YAML, SPEC §1)")->required();
+  auto* world = app.add_option("--world", o.world_file, "World file: run the built-in simulator");
+  auto* hardware = app.add_option("--hardware", o.hardware_file, "Hardware file: a real robot");
+  world->excludes(hardware);
+  hardware->excludes(world);
+  app.add_option("--robot-id", o.robot_id, "Robot id (DDS partition); default: robot name");
+  app.add_option("--domain", o.domain_id, "DDS domain id (0..232)")->check(CLI::Range(0, 232));
+  app.add_option("--security", o.security_dir, "DDS Security directory");
+  app.add_flag("--log-json", o.log_json, "One JSON object per line on stdout for each event");
+  app.add_option("--realtime-factor", o.realtime_factor, "Simulation speed (1 = real time)")
+      ->check(CLI::PositiveNumber);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    result.message = app.help();
+    result.exit_code = 0;
+    return result;
+  } catch (const CLI::ParseError& e) {
+    result.message = std::string(e.what()) + "\nRun with --help for more information.";
+    result.exit_code = 2;
+    return result;
+  }
+  if (!o.hardware_file.empty()) {
+    result.message = "--hardware: real robot drivers are not supported yet; use --world FILE";
+    result.exit_code = 2;
+    return result;
+  }
+  if (o.world_file.empty()) {
+    result.message = "one of --world FILE or --hardware FILE is required";
+    result.exit_code = 2;
+    return result;
+  }
+  if (!std::isfinite(o.realtime_factor) || o.realtime_factor <= 0.0) {
+    result.message = "--realtime-factor must be a positive number";
+    result.exit_code = 2;
+    return result;
+  }
+  o.robot_file = resolveResource(o.robot_file, "robots");
+  o.world_file = resolveResource(o.world_file, "worlds");
+  result.options = o;
+  return result;
+}
+
+}  // namespace clickgo::service

@@ -1,0 +1,695 @@
+#include "clickgo/service/agent_service.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <opencv2/imgcodecs.hpp>
+#include <optional>
+#include <set>
+#include <thread>
+#include <variant>
+
+#include "clickgo/agent/clock.hpp"
+#include "clickgo/nav/controller.hpp"
+#include "clickgo/safety/supervisor.hpp"
+#include "clickgo/service/validation.hpp"
+#include "clickgo/sim/simulator.hpp"
+#include "clickgo/transport/node.hpp"
+#include "json_log.hpp"
+
+namespace clickgo::service {
+namespace {
+
+/// Local wall clock: system seconds (wire stamps).
+class SystemClock final : public agent::Clock {
+ public:
+  double now_s() const override {
+    return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+        .count();
+  }
+};
+
+constexpr double kControlPeriodS = 0.01;   // wall time between control iterations
+constexpr double kNavPeriodS = 0.05;       // navigation tick (sim time), 20 Hz
+constexpr double kOdomPeriodS = 0.05;      // odometry publication (sim time)
+constexpr double kStatusPeriodS = 0.5;     // nav_status at least at 2 Hz (wall)
+constexpr double kPathPeriodS = 1.0;       // path at least at 1 Hz (wall)
+constexpr double kHeartbeatPeriodS = 0.1;  // 10 Hz (wall)
+constexpr double kTruthPeriodS = 1.0;      // sim_truth (sim time)
+constexpr double kMaxStepS = 0.05;         // a stalled loop never jumps further (wall)
+
+/// An input from a Fast DDS thread, stamped on arrival.
+struct Inbound {
+  struct Link {
+    enum class Kind { liveliness, matched, deadline } kind = Kind::deadline;
+    int value = 0;
+  };
+  std::variant<transport::CmdGoal, transport::CmdControl, transport::CmdVelocity,
+               transport::Heartbeat, Link>
+      message;
+  double received_steady_s = 0.0;
+  double received_wall_s = 0.0;
+};
+
+bool isGoalActive(nav::NavState s) {
+  return s == nav::NavState::navigating || s == nav::NavState::aligning;
+}
+
+}  // namespace
+
+struct AgentService::Impl {
+  Impl(const AgentOptions& o, std::ostream& out)
+      : options(o),
+        log(out, o.log_json),
+        robot(core::loadRobotConfig(o.robot_file)),
+        world(sim::loadWorld(o.world_file)),
+        simulator(world, robot, sim::SimOptions{}),
+        controller(simulator.clock(), robot, nav::ControllerConfig{navigatorConfig(o)}),
+        supervisor(steady, wall, robot.footprint_m, safetyConfig(robot), &simulator.clock()),
+        robot_id(o.robot_id.empty() ? robot.name : o.robot_id),
+        node(nodeOptions(o, robot_id)) {
+    controller.setStateCallback([this](const nav::NavStatusInfo& s) { onNavState(s); });
+    createEndpoints();
+  }
+
+  ~Impl() { stop(); }
+
+  static nav::ControllerConfig navigatorConfig(const AgentOptions& o) {
+    nav::ControllerConfig c;
+    c.navigator_ini = o.navigator_ini;
+    return c;
+  }
+  static safety::SafetyConfig safetyConfig(const core::RobotConfig& r) {
+    safety::SafetyConfig c;
+    c.governor = safety::governorConfigFor(r);
+    return c;
+  }
+  static transport::NodeOptions nodeOptions(const AgentOptions& o, const std::string& id) {
+    transport::NodeOptions n;
+    n.domain_id = o.domain_id;
+    n.robot_id = id;
+    n.participant_name = "clickgo-agent-" + id;
+    n.security_dir = o.security_dir;
+    n.loopback_only = o.loopback_only;
+    n.lease_duration_s = o.participant_lease_s;
+    return n;
+  }
+
+  // ----- setup -----
+  void createEndpoints() {
+    robots_w = node.createWriter<transport::RobotAnnouncement>();
+    video_w = node.createWriter<transport::VideoFrame>();
+    description_w = node.createWriter<transport::RobotDescription>();
+    odometry_w = node.createWriter<transport::Odometry>();
+    scan_w = node.createWriter<transport::Scan>();
+    status_w = node.createWriter<transport::NavStatus>();
+    path_w = node.createWriter<transport::Path>();
+    heartbeat_w = node.createWriter<transport::Heartbeat>();
+
+    transport::ReaderCallbacks<transport::CmdGoal> goal_cb;
+    goal_cb.on_data = [this](const transport::CmdGoal& g) { post(g); };
+    goal_r = node.createReader<transport::CmdGoal>(goal_cb);
+
+    transport::ReaderCallbacks<transport::CmdControl> control_cb;
+    control_cb.on_data = [this](const transport::CmdControl& c) { post(c); };
+    control_r = node.createReader<transport::CmdControl>(control_cb);
+
+    transport::ReaderCallbacks<transport::CmdVelocity> vel_cb;
+    vel_cb.on_data = [this](const transport::CmdVelocity& c) { post(c); };
+    vel_cb.on_deadline_missed = [this] { post(Inbound::Link{Inbound::Link::Kind::deadline, 0}); };
+    vel_cb.on_liveliness = [this](bool alive) {
+      post(Inbound::Link{Inbound::Link::Kind::liveliness, alive ? 1 : 0});
+    };
+    velocity_r = node.createReader<transport::CmdVelocity>(vel_cb);
+
+    transport::ReaderCallbacks<transport::Heartbeat> hb_cb;
+    hb_cb.on_data = [this](const transport::Heartbeat& h) {
+      if (h.sender_id != robot_id) {
+        post(h);
+      }
+    };
+    hb_cb.on_matched = [this](int n) {
+      // Our own heartbeat writer may match our reader too, so only "no writer at all" is a
+      // sure sign that the console left; a killed console is caught by the heartbeat timeout.
+      if (n <= 0) {
+        post(Inbound::Link{Inbound::Link::Kind::matched, 0});
+      }
+    };
+    heartbeat_r = node.createReader<transport::Heartbeat>(hb_cb);
+
+    transport::RobotDescription d;
+    d.robot_id = robot_id;
+    d.robot = robot;
+    d.robot.calibration_file.clear();
+    description_w->write(d);
+    transport::RobotAnnouncement a;
+    a.robot_id = robot_id;
+    a.name = robot.name;
+    a.model = robot.name;
+    a.capabilities = {"click_goal", "joystick", "sim"};
+    if (!robot.joints_deg.empty()) {
+      a.capabilities.push_back("pan_tilt");
+    }
+    robots_w->write(a);
+  }
+
+  template <class M>
+  void post(M message) {
+    Inbound in;
+    in.message = std::move(message);
+    in.received_steady_s = steady.now_s();
+    in.received_wall_s = wall.now_s();
+    {
+      std::lock_guard<std::mutex> lock(inbox_mutex);
+      inbox.push_back(std::move(in));
+    }
+    inbox_cv.notify_one();
+  }
+
+  // ----- threads -----
+  void start() {
+    if (running.exchange(true)) {
+      return;
+    }
+    control_thread = std::thread([this] { controlLoop(); });
+    video_thread = std::thread([this] { videoLoop(); });
+  }
+
+  void stop() {
+    if (!running.exchange(false)) {
+      return;
+    }
+    inbox_cv.notify_all();
+    video_cv.notify_all();
+    if (control_thread.joinable()) {
+      control_thread.join();
+    }
+    if (video_thread.joinable()) {
+      video_thread.join();
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    simulator.commandVelocity(0.0, 0.0);
+    commanded_v = commanded_w = 0.0;
+    log.write(simulator.time_s(), "stop", {{"cause", "shutdown"}});
+    logTruth();
+  }
+
+  void controlLoop() {
+    double last = steady.now_s();
+    double next_wake = last;
+    while (running.load()) {
+      const double now = steady.now_s();
+      const double dt_sim = std::min(now - last, kMaxStepS) * options.realtime_factor;
+      last = now;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        iterate(dt_sim);
+      }
+      next_wake += kControlPeriodS;
+      if (next_wake < steady.now_s()) {
+        next_wake = steady.now_s();  // fell behind: do not try to catch up
+      }
+      std::unique_lock<std::mutex> lock(inbox_mutex);
+      inbox_cv.wait_for(lock, std::chrono::duration<double>(next_wake - steady.now_s()),
+                        [this] { return !inbox.empty() || !running.load(); });
+    }
+  }
+
+  /// One control iteration; `mutex` held.
+  void iterate(double dt_sim) {
+    // A goal that arrived is acted on in this very iteration: an immediate tick.
+    const bool tick_now = drainInbox();
+    if (dt_sim > 0.0) {
+      simulator.step(dt_sim);
+    }
+    const double t = simulator.time_s();
+    readSensors(t);
+    if (tick_now || t >= next_nav_tick_s) {
+      nav_cmd = controller.tick();
+      next_nav_tick_s = t + kNavPeriodS;
+    }
+    applySafety();
+    publishPeriodic(t);
+  }
+
+  bool drainInbox() {
+    std::deque<Inbound> items;
+    {
+      std::lock_guard<std::mutex> lock(inbox_mutex);
+      items.swap(inbox);
+    }
+    bool goal = false;
+    for (const auto& in : items) {
+      std::visit(
+          [&](const auto& m) {
+            using T = std::decay_t<decltype(m)>;
+            if constexpr (std::is_same_v<T, transport::CmdGoal>) {
+              goal = handleGoal(m, in) || goal;
+            } else if constexpr (std::is_same_v<T, transport::CmdControl>) {
+              handleControl(m);
+            } else if constexpr (std::is_same_v<T, transport::CmdVelocity>) {
+              handleVelocity(m);
+            } else if constexpr (std::is_same_v<T, transport::Heartbeat>) {
+              handleHeartbeat(m, in);
+            } else {
+              handleLink(m);
+            }
+          },
+          in.message);
+    }
+    return goal;
+  }
+
+  void refuse(const std::string& code, const std::string& reason, const char* what,
+              std::uint64_t goal_id) {
+    ++goals_refused;
+    last_refusal = code;
+    pending_refusal = code;
+    pending_refusal_reason = reason;
+    status_dirty = true;
+    log.write(simulator.time_s(), "goal_refused",
+              {{"error", code}, {"message", reason}, {"command", what}, {"goal_id", goal_id}});
+  }
+
+  bool handleGoal(const transport::CmdGoal& g, const Inbound& in) {
+    const Validation v = validateGoal(g);
+    if (!v.ok) {
+      refuse(v.code, v.reason, "cmd_goal", g.goal_id);
+      return false;
+    }
+    if (goal_ids.count(g.goal_id) != 0) {
+      refuse("unknown_goal", "goal id already used", "cmd_goal", g.goal_id);
+      return false;
+    }
+    const safety::Admission a = supervisor.admitGoal(g.stamp_s);
+    if (a != safety::Admission::accepted) {
+      refuse(std::string("stale_command"), safety::admissionName(a), "cmd_goal", g.goal_id);
+      return false;
+    }
+    goal_ids.insert(g.goal_id);
+    nav::ClickGoal click;
+    click.goal_id = g.goal_id;
+    click.frame_id = g.frame_id;
+    click.pixel = {g.u_px, g.v_px};
+    if (g.has_heading) {
+      click.heading_rad = g.heading_rad;
+    }
+    const nav::GoalResult r = controller.submitClick(click);
+    if (!r.accepted) {
+      refuse(std::string(core::refusalCode(r.refusal)), r.message, "cmd_goal", g.goal_id);
+      return false;
+    }
+    supervisor.setMode(safety::ControlMode::click);
+    last_goal_received_s = in.received_steady_s;
+    first_motion_after_goal_s = 0.0;
+    waiting_first_motion = true;
+    status_dirty = true;
+    return true;
+  }
+
+  void handleControl(const transport::CmdControl& c) {
+    const Validation v = validateControl(c, robot);
+    if (!v.ok) {
+      refuse(v.code, v.reason, "cmd_control", 0);
+      return;
+    }
+    const safety::Admission a = supervisor.admitControl(c.stamp_s, c.seq);
+    if (a != safety::Admission::accepted) {
+      refuse("stale_command", safety::admissionName(a), "cmd_control", 0);
+      return;
+    }
+    using C = transport::CmdControl::Command;
+    switch (c.command) {
+      case C::stop:
+        supervisor.operatorStop();
+        if (isGoalActive(controller.status().state) ||
+            controller.status().state == nav::NavState::suspended) {
+          controller.cancel();
+        }
+        break;
+      case C::cancel:
+        controller.cancel();
+        break;
+      case C::resume:
+        if (controller.status().state == nav::NavState::suspended) {
+          controller.resume();
+          supervisor.setMode(safety::ControlMode::click);
+        }
+        break;
+      case C::set_mode:
+        supervisor.setMode(c.mode == "joystick" ? safety::ControlMode::joystick
+                                                : safety::ControlMode::click);
+        break;
+      case C::set_joints:
+        simulator.commandJoints(robot.clampJoints(c.joints_deg));
+        break;
+    }
+    status_dirty = true;
+  }
+
+  void handleVelocity(const transport::CmdVelocity& c) {
+    const Validation v = validateVelocity(c);
+    if (!v.ok) {
+      refuse(v.code, v.reason, "cmd_velocity", 0);
+      return;
+    }
+    const auto mode_before = supervisor.mode();
+    supervisor.onJoystick({c.stamp_s, c.seq, c.v_mps, c.w_radps, c.deadman});
+    if (supervisor.mode() != mode_before) {
+      status_dirty = true;
+    }
+  }
+
+  void handleHeartbeat(const transport::Heartbeat& h, const Inbound& in) {
+    if (!std::isfinite(h.send_stamp_s)) {
+      return;
+    }
+    supervisor.onHeartbeat(h.send_stamp_s);
+    if (h.echo_seq > 0 && h.echo_seq <= heartbeat_seq) {
+      supervisor.onHeartbeatEcho(h.echo_send_stamp_s, h.echo_receive_stamp_s, h.send_stamp_s,
+                                 in.received_wall_s);
+    }
+    peer_seq = h.seq;
+    peer_send_s = h.send_stamp_s;
+    peer_received_wall_s = in.received_wall_s;
+  }
+
+  void handleLink(const Inbound::Link& l) {
+    switch (l.kind) {
+      case Inbound::Link::Kind::liveliness:
+        supervisor.onLiveliness(l.value != 0);
+        break;
+      case Inbound::Link::Kind::matched:
+        supervisor.onHeartbeatMatched(l.value);
+        break;
+      case Inbound::Link::Kind::deadline:
+        supervisor.onCommandDeadlineMissed();
+        break;
+    }
+  }
+
+  /// Sim-clock stamp -> wall stamp (wire).
+  double wallStamp(double sim_stamp_s) const {
+    return wall.now_s() - (simulator.time_s() - sim_stamp_s) / options.realtime_factor;
+  }
+
+  void readSensors(double t) {
+    if (auto odom = simulator.latestOdometry()) {
+      controller.onOdometry(*odom);
+      last_odom = *odom;
+      if (t >= next_odom_s) {
+        next_odom_s = t + kOdomPeriodS;
+        transport::Odometry o;
+        o.stamp_s = wallStamp(odom->stamp_s);
+        o.pose = controller.pose();
+        o.v_mps = odom->v_mps;
+        o.w_radps = odom->w_radps;
+        odometry_w->write(o);
+      }
+    }
+    if (auto scan = simulator.takeScan()) {
+      controller.onScan(*scan);
+      supervisor.onScan(*scan);
+      transport::Scan s;
+      s.stamp_s = wallStamp(scan->stamp_s);
+      s.range_max_m = scan->range_max_m;
+      s.sensor_pose = scan->sensor_pose;
+      s.odom_pose = controller.poseAt(scan->stamp_s).value_or(controller.pose());
+      s.ranges_m = scan->ranges_m;
+      s.angles_rad.resize(scan->ranges_m.size());
+      for (std::size_t i = 0; i < s.angles_rad.size(); ++i) {
+        s.angles_rad[i] = static_cast<float>(scan->angle_min_rad +
+                                             static_cast<double>(i) * scan->angle_increment_rad);
+      }
+      scan_w->write(s);
+    }
+    if (auto frame = simulator.takeFrame()) {
+      controller.onFrame(*frame);
+      transport::VideoFrame v;
+      v.frame_id = frame->frame_id;
+      v.stamp_s = wallStamp(frame->stamp_s);
+      v.width_px = frame->bgr.cols;
+      v.height_px = frame->bgr.rows;
+      v.joints_deg = frame->joints_deg;
+      v.odom_pose = controller.poseAt(frame->stamp_s).value_or(controller.pose());
+      {
+        std::lock_guard<std::mutex> lock(video_mutex);
+        video_pending = std::make_pair(std::move(v), frame->bgr);
+      }
+      video_cv.notify_one();
+    }
+  }
+
+  void applySafety() {
+    const nav::NavStatusInfo st = controller.status();
+    const safety::SafetyOutput out =
+        supervisor.update(nav_cmd.v_mps, nav_cmd.w_radps, isGoalActive(st.state));
+    if (out.cancel_goal) {
+      controller.cancel();
+      nav_cmd = {};
+      status_dirty = true;
+    }
+    if (out.suspend_goal) {
+      controller.suspend("link lost");
+      nav_cmd = {};
+      status_dirty = true;
+    }
+    simulator.commandVelocity(out.v_mps, out.w_radps);
+    commanded_v = out.v_mps;
+    commanded_w = out.w_radps;
+    stop_cause = out.stop_cause;
+    if (waiting_first_motion && (std::abs(out.v_mps) > 1e-6 || std::abs(out.w_radps) > 1e-6)) {
+      first_motion_after_goal_s = steady.now_s();
+      waiting_first_motion = false;
+    }
+    for (const auto& e : supervisor.takeEvents()) {
+      if (e.kind == safety::SafetyEvent::Kind::link) {
+        log.write(simulator.time_s(), "link", {{"state", e.value}});
+      } else {
+        log.write(simulator.time_s(), "stop", {{"cause", e.value}});
+      }
+      status_dirty = true;
+    }
+  }
+
+  void onNavState(const nav::NavStatusInfo& s) {
+    log.write(
+        simulator.time_s(), "nav_state",
+        {{"state", nav::navStateName(s.state)}, {"reason", s.reason}, {"goal_id", s.goal_id}});
+    logTruth();
+    status_dirty = true;
+  }
+
+  void logTruth() {
+    const core::Pose2D p = simulator.truePose();
+    log.write(simulator.time_s(), "sim_truth", {{"x", p.x_m}, {"y", p.y_m}, {"yaw", p.yaw_rad}});
+  }
+
+  void publishPeriodic(double t) {
+    const double now_wall = steady.now_s();
+    const nav::NavStatusInfo st = controller.status();
+    const std::string mode = safety::controlModeName(supervisor.mode());
+    if (st.state != last_status.state || st.goal_id != last_status.goal_id ||
+        st.reason != last_status.reason || mode != last_mode) {
+      status_dirty = true;
+    }
+    if (status_dirty || now_wall >= next_status_s) {
+      transport::NavStatus s;
+      s.stamp_s = wall.now_s();
+      s.goal_id = st.goal_id;
+      s.state = nav::navStateName(st.state);
+      s.reason = st.reason;
+      if (!pending_refusal.empty()) {
+        s.refusal = pending_refusal;
+        s.reason = pending_refusal_reason;
+      } else if (!stop_cause.empty() && s.reason.empty()) {
+        s.reason = "stopped: " + stop_cause;
+      }
+      s.goal = st.goal_odom;
+      s.distance_left_m = st.distance_left_m;
+      s.mode = mode;
+      status_w->write(s);
+      pending_refusal.clear();
+      status_dirty = false;
+      last_status = st;
+      last_mode = mode;
+      next_status_s = now_wall + kStatusPeriodS;
+    }
+    auto path = controller.plannedPath();
+    const bool changed =
+        path.size() != last_path_size || (!path.empty() && (path.back().x_m != last_path_end.x_m ||
+                                                            path.back().y_m != last_path_end.y_m));
+    if (changed || now_wall >= next_path_s) {
+      transport::Path p;
+      p.stamp_s = wall.now_s();
+      p.goal_id = st.goal_id;
+      p.poses = std::move(path);
+      last_path_size = p.poses.size();
+      if (!p.poses.empty()) {
+        last_path_end = p.poses.back();
+      }
+      path_w->write(p);
+      next_path_s = now_wall + kPathPeriodS;
+    }
+    if (now_wall >= next_heartbeat_s) {
+      transport::Heartbeat h;
+      h.sender_id = robot_id;
+      h.seq = ++heartbeat_seq;
+      h.send_stamp_s = wall.now_s();
+      h.echo_seq = peer_seq;
+      h.echo_send_stamp_s = peer_send_s;
+      h.echo_receive_stamp_s = peer_received_wall_s;
+      heartbeat_w->write(h);
+      next_heartbeat_s = now_wall + kHeartbeatPeriodS;
+    }
+    if (t >= next_truth_s) {
+      logTruth();
+      next_truth_s = t + kTruthPeriodS;
+    }
+  }
+
+  void videoLoop() {
+    std::vector<int> params{cv::IMWRITE_JPEG_QUALITY, std::clamp(options.jpeg_quality, 10, 100)};
+    while (running.load()) {
+      std::optional<std::pair<transport::VideoFrame, cv::Mat>> job;
+      {
+        std::unique_lock<std::mutex> lock(video_mutex);
+        video_cv.wait_for(lock, std::chrono::milliseconds(100),
+                          [this] { return video_pending.has_value() || !running.load(); });
+        if (!video_pending) {
+          continue;
+        }
+        job.swap(video_pending);
+      }
+      std::vector<unsigned char> buffer;
+      try {
+        if (!cv::imencode(".jpg", job->second, buffer, params)) {
+          continue;
+        }
+      } catch (const cv::Exception& e) {
+        spdlog::warn("JPEG encoding failed: {}", e.what());
+        continue;
+      }
+      job->first.jpeg.assign(buffer.begin(), buffer.end());
+      if (video_w->write(job->first)) {
+        frames_published.fetch_add(1);
+        jpeg_bytes_total.fetch_add(buffer.size());
+      }
+    }
+  }
+
+  AgentSnapshot snapshot() {
+    std::lock_guard<std::mutex> lock(mutex);
+    AgentSnapshot s;
+    s.sim_time_s = simulator.time_s();
+    s.true_pose = simulator.truePose();
+    s.commanded_v_mps = commanded_v;
+    s.commanded_w_radps = commanded_w;
+    s.true_v_mps = last_odom.v_mps;
+    const auto st = controller.status();
+    s.nav_state = nav::navStateName(st.state);
+    s.goal_id = st.goal_id;
+    s.link = safety::linkStateName(supervisor.link());
+    s.stop_cause = stop_cause;
+    s.mode = safety::controlModeName(supervisor.mode());
+    s.frames_published = frames_published.load();
+    s.jpeg_bytes_total = jpeg_bytes_total.load();
+    s.goals_refused = goals_refused;
+    s.last_refusal = last_refusal;
+    s.collided = simulator.collided();
+    s.last_goal_received_s = last_goal_received_s;
+    s.first_motion_after_goal_s = first_motion_after_goal_s;
+    return s;
+  }
+
+  // ----- members (construction order matters) -----
+  AgentOptions options;
+  detail::EventLog log;
+  agent::SteadyClock steady;
+  SystemClock wall;
+  core::RobotConfig robot;
+  sim::World world;
+  sim::Simulator simulator;
+  nav::Controller controller;
+  safety::Supervisor supervisor;
+  std::string robot_id;
+  transport::Node node;
+  std::unique_ptr<transport::Writer<transport::RobotAnnouncement>> robots_w;
+  std::unique_ptr<transport::Writer<transport::VideoFrame>> video_w;
+  std::unique_ptr<transport::Writer<transport::RobotDescription>> description_w;
+  std::unique_ptr<transport::Writer<transport::Odometry>> odometry_w;
+  std::unique_ptr<transport::Writer<transport::Scan>> scan_w;
+  std::unique_ptr<transport::Writer<transport::NavStatus>> status_w;
+  std::unique_ptr<transport::Writer<transport::Path>> path_w;
+  std::unique_ptr<transport::Writer<transport::Heartbeat>> heartbeat_w;
+  std::unique_ptr<transport::Reader<transport::CmdGoal>> goal_r;
+  std::unique_ptr<transport::Reader<transport::CmdControl>> control_r;
+  std::unique_ptr<transport::Reader<transport::CmdVelocity>> velocity_r;
+  std::unique_ptr<transport::Reader<transport::Heartbeat>> heartbeat_r;
+
+  std::mutex mutex;  ///< simulator, controller, supervisor and the state below
+  std::mutex inbox_mutex;
+  std::condition_variable inbox_cv;
+  std::deque<Inbound> inbox;
+  std::mutex video_mutex;
+  std::condition_variable video_cv;
+  std::optional<std::pair<transport::VideoFrame, cv::Mat>> video_pending;
+  std::atomic<bool> running{false};
+  std::thread control_thread;
+  std::thread video_thread;
+
+  nav::VelocityCommand nav_cmd;
+  agent::OdometrySample last_odom;
+  double commanded_v = 0.0, commanded_w = 0.0;
+  std::string stop_cause;
+  double next_nav_tick_s = 0.0, next_odom_s = 0.0, next_truth_s = 0.0;
+  double next_status_s = 0.0, next_path_s = 0.0, next_heartbeat_s = 0.0;
+  bool status_dirty = true;
+  nav::NavStatusInfo last_status;
+  std::string last_mode;
+  std::size_t last_path_size = 0;
+  core::Pose2D last_path_end;
+  std::string pending_refusal, pending_refusal_reason, last_refusal;
+  std::uint64_t goals_refused = 0;
+  std::set<std::uint64_t> goal_ids;
+  std::uint64_t heartbeat_seq = 0, peer_seq = 0;
+  double peer_send_s = 0.0, peer_received_wall_s = 0.0;
+  double last_goal_received_s = 0.0, first_motion_after_goal_s = 0.0;
+  bool waiting_first_motion = false;
+  std::atomic<std::uint64_t> frames_published{0}, jpeg_bytes_total{0};
+};
+
+AgentService::AgentService(const AgentOptions& options, std::ostream& log)
+    : impl_(std::make_unique<Impl>(options, log)) {}
+
+AgentService::~AgentService() = default;
+
+void AgentService::start() {
+  impl_->start();
+}
+void AgentService::stop() {
+  impl_->stop();
+}
+AgentSnapshot AgentService::snapshot() const {
+  return impl_->snapshot();
+}
+const std::string& AgentService::robotId() const {
+  return impl_->robot_id;
+}
+
+bool AgentService::truePixelOf(const Eigen::Vector2d& world_point_m, core::Pixel* pixel) const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  const auto p = impl_->simulator.truePixelOf(world_point_m);
+  if (p && pixel != nullptr) {
+    *pixel = *p;
+  }
+  return p.has_value();
+}
+
+}  // namespace clickgo::service

@@ -2,3 +2,4 @@
 clickgo_add_subdirectory_if_present(projection)
 clickgo_add_subdirectory_if_present(nav)
 clickgo_add_subdirectory_if_present(sim)
+clickgo_add_subdirectory_if_present(transport)

@@ -33,7 +33,7 @@ struct BridgeOptions {
   std::string security_dir;
   std::string robot_id;  ///< connect to this robot at start (else wait for a pick)
   bool loopback_only = false;
-  double heartbeat_period_s = 0.2;
+  double heartbeat_period_s = 0.1;  ///< 10 Hz, as the agent expects
 };
 
 class DdsBridge : public QObject {

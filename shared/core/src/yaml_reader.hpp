@@ -25,7 +25,8 @@ class Field {
   const std::string& file() const { return file_; }
   const std::string& key() const { return key_; }
   const YAML::Node& node() const { return node_; }
-  bool present() const { return node_.IsDefined() && !node_.IsNull(); }
+  /// @brief The key is written in the file (even with an empty value, which reads refuse).
+  bool present() const { return node_.IsDefined(); }
 
   /// @brief The child `name` (a map entry); throws "missing key" when absent.
   Field required(const std::string& name) const;

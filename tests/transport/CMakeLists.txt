@@ -6,10 +6,12 @@ add_executable(test_transport
   test_exchange.cpp
   test_qos.cpp
   test_node.cpp
-  test_process.cpp)
+  test_process.cpp
+  test_security.cpp)
 target_link_libraries(test_transport PRIVATE clickgo::transport GTest::gtest_main clickgo_warnings)
 target_compile_definitions(test_transport PRIVATE
-  CLICKGO_TRANSPORT_PEER="$<TARGET_FILE:transport_peer>")
+  CLICKGO_TRANSPORT_PEER="$<TARGET_FILE:transport_peer>"
+  CLICKGO_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../..")
 add_dependencies(test_transport transport_peer)
 gtest_discover_tests(test_transport
   PROPERTIES ENVIRONMENT "SKIP_DEFAULT_XML=1" LABELS transport TIMEOUT 60

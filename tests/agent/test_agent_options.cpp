@@ -1,0 +1,69 @@
+// clickgo-agent command line (SPEC §3).
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "clickgo/service/agent_options.hpp"
+
+namespace clickgo::service {
+namespace {
+
+ParsedArgs parse(std::vector<const char*> args) {
+  args.insert(args.begin(), "clickgo-agent");
+  return parseAgentArgs(static_cast<int>(args.size()), args.data());
+}
+
+TEST(AgentOptions, DefaultsAndAllFlags) {
+  auto a = parse({"--robot", "webot", "--world", "open_space"});
+  ASSERT_TRUE(a.options) << a.message;
+  EXPECT_EQ(a.options->domain_id, 0);
+  EXPECT_DOUBLE_EQ(a.options->realtime_factor, 1.0);
+  EXPECT_FALSE(a.options->log_json);
+  EXPECT_TRUE(a.options->robot_id.empty());  // the robot's name is used
+  EXPECT_NE(a.options->robot_file.find("robots/webot.yaml"), std::string::npos);
+  EXPECT_NE(a.options->world_file.find("worlds/open_space.yaml"), std::string::npos);
+
+  a = parse({"--robot", "r.yaml", "--world", "w.yaml", "--robot-id", "bot7", "--domain", "232",
+             "--security", "/etc/sec", "--log-json", "--realtime-factor", "2.5"});
+  ASSERT_TRUE(a.options) << a.message;
+  EXPECT_EQ(a.options->robot_id, "bot7");
+  EXPECT_EQ(a.options->domain_id, 232);
+  EXPECT_EQ(a.options->security_dir, "/etc/sec");
+  EXPECT_TRUE(a.options->log_json);
+  EXPECT_DOUBLE_EQ(a.options->realtime_factor, 2.5);
+  EXPECT_EQ(a.options->robot_file, "r.yaml");
+}
+
+TEST(AgentOptions, HardwareIsNotSupportedYet) {
+  const auto a = parse({"--robot", "webot", "--hardware", "base.yaml"});
+  EXPECT_FALSE(a.options);
+  EXPECT_EQ(a.exit_code, 2);
+  EXPECT_NE(a.message.find("not supported yet"), std::string::npos);
+}
+
+TEST(AgentOptions, BadUsageExits2) {
+  for (const auto& args : std::vector<std::vector<const char*>>{
+           {"--world", "w.yaml"},                                    // no robot
+           {"--robot", "webot"},                                     // no world
+           {"--robot", "webot", "--world", "w", "--hardware", "h"},  // both
+           {"--robot", "webot", "--world", "w", "--domain", "233"},  // above 232
+           {"--robot", "webot", "--world", "w", "--domain", "-1"},
+           {"--robot", "webot", "--world", "w", "--realtime-factor", "0"},
+           {"--robot", "webot", "--world", "w", "--realtime-factor", "nan"},
+           {"--robot", "webot", "--world", "w", "--bogus"}}) {
+    const auto a = parse(args);
+    EXPECT_FALSE(a.options) << args.back();
+    EXPECT_EQ(a.exit_code, 2) << args.back();
+    EXPECT_FALSE(a.message.empty());
+  }
+}
+
+TEST(AgentOptions, HelpExits0) {
+  const auto a = parse({"--help"});
+  EXPECT_FALSE(a.options);
+  EXPECT_EQ(a.exit_code, 0);
+  EXPECT_NE(a.message.find("--realtime-factor"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace clickgo::service

@@ -6,8 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <tuple>
 
 namespace clickgo::sim::detail {
 namespace {
@@ -168,6 +171,23 @@ CameraRenderer::CameraRenderer(const core::CameraIntrinsics& k)
       tiles_.push_back(t);
     }
   }
+}
+
+std::shared_ptr<const CameraRenderer> CameraRenderer::shared(const core::CameraIntrinsics& k) {
+  using Key = std::tuple<int, int, double, double, double, double, std::array<double, 5>>;
+  static std::mutex mutex;
+  static std::map<Key, std::weak_ptr<const CameraRenderer>> cache;
+  const Key key{k.width_px, k.height_px, k.fx, k.fy, k.cx, k.cy, k.distortion};
+  std::lock_guard<std::mutex> lock(mutex);
+  if (auto hit = cache[key].lock()) {
+    return hit;
+  }
+  for (auto it = cache.begin(); it != cache.end();) {  // forget the expired ones
+    it = it->second.expired() ? cache.erase(it) : std::next(it);
+  }
+  auto made = std::make_shared<const CameraRenderer>(k);
+  cache[key] = made;
+  return made;
 }
 
 void CameraRenderer::render(const Scene& scene, const std::vector<FloorMark>& marks,

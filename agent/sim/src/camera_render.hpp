@@ -4,6 +4,7 @@
 /// undistortion map (cv::undistortPoints of every pixel), so that the image follows OpenCV's
 /// own distortion model exactly; obstacles are culled per 16x16 tile.
 
+#include <memory>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <vector>
@@ -31,6 +32,9 @@ std::optional<core::Pixel> projectWithOpenCv(const core::CameraIntrinsics& k, do
 class CameraRenderer {
  public:
   explicit CameraRenderer(const core::CameraIntrinsics& k);
+  /// @brief A renderer for these intrinsics, shared by every simulator of the process that
+  /// uses the same ones (building the undistortion map takes about 0.1 s).
+  static std::shared_ptr<const CameraRenderer> shared(const core::CameraIntrinsics& k);
 
   int width() const { return width_; }
   int height() const { return height_; }

@@ -150,6 +150,13 @@ Scene sceneAt(const World& world, const std::vector<Solid>& statics, double t_s)
   return scene;
 }
 
+void moveMovers(const World& world, double t_s, Scene& scene) {
+  const std::size_t first = scene.solids.size() - world.movers.size();
+  for (std::size_t i = 0; i < world.movers.size(); ++i) {
+    scene.solids[first + i].center_m = world.movers[i].positionAt(t_s);
+  }
+}
+
 double castRay(const Scene& scene, const Eigen::Vector2d& o, const Eigen::Vector2d& d,
                double min_height_m) {
   const auto& b = scene.bounds_m;

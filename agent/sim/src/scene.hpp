@@ -33,8 +33,10 @@ struct Scene {
   std::vector<Solid> solids;
 };
 
-/// @brief Static solids plus the movers at time t_s.
+/// @brief Static solids plus the movers at time t_s (movers last, in world order).
 Scene sceneAt(const World& world, const std::vector<Solid>& statics, double t_s);
+/// @brief Moves the mover solids of a scene made by sceneAt to their positions at t_s.
+void moveMovers(const World& world, double t_s, Scene& scene);
 
 /// @brief Distance along a unit 2-D ray from `origin` to the first solid at least
 /// `min_height_m` tall or to the bounds (outside is solid); 0 when origin is outside.

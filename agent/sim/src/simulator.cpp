@@ -54,12 +54,13 @@ struct Simulator::Impl {
   double field_radius = 0.0;
   detail::DriveLimits limits;
   std::vector<detail::Solid> statics;
-  std::unique_ptr<detail::CameraRenderer> renderer;
+  std::shared_ptr<const detail::CameraRenderer> renderer;
   mutable std::mutex renderer_mutex;  // lazy construction when render_camera is off
 
   mutable std::mutex mutex;  // guards everything below
   agent::ManualClock clock;
   std::mt19937_64 lidar_rng;
+  detail::Scene scene;  ///< statics + movers, movers moved to the current physics time
   core::Pose2D true_pose;
   core::Pose2D odom_pose;  ///< odometry frame = the start pose (starts at 0, 0, 0)
   double v_mps = 0.0, w_radps = 0.0;
@@ -97,7 +98,7 @@ struct Simulator::Impl {
   const detail::CameraRenderer& camera() const {
     std::lock_guard<std::mutex> lock(renderer_mutex);
     if (!renderer) {
-      const_cast<Impl*>(this)->renderer = std::make_unique<detail::CameraRenderer>(true_camera);
+      const_cast<Impl*>(this)->renderer = detail::CameraRenderer::shared(true_camera);
     }
     return *renderer;
   }
@@ -110,7 +111,7 @@ struct Simulator::Impl {
   }
 
   void sampleScan(double t_s) {
-    const detail::Scene scene = detail::sceneAt(world, statics, t_s);
+    detail::moveMovers(world, t_s, scene);
     pending_scan =
         detail::castScan(scene, true_pose, configured.lidar, noise.lidar_sigma_m, lidar_rng, t_s);
   }
@@ -131,7 +132,7 @@ struct Simulator::Impl {
     w_radps = detail::rampToward(w_radps, cmd_w_radps, limits.max_turn_rate_radps,
                                  limits.max_ang_accel_radps2, h);
     const core::Pose2D next = detail::integrateArc(true_pose, v_mps, w_radps, h);
-    const detail::Scene scene = detail::sceneAt(world, statics, t_end);
+    detail::moveMovers(world, t_end, scene);
     if (v_mps != 0.0 || w_radps != 0.0 || !world.movers.empty()) {
       const bool hit_now = detail::polygonCollides(scene, placed(configured.footprint_m, next));
       if (hit_now) {
@@ -186,8 +187,8 @@ Simulator::Simulator(World world, core::RobotConfig configured, SimOptions optio
     s.statics.push_back(detail::solidOf(o));
   }
   s.true_pose = s.world.start;
-  if (detail::polygonCollides(detail::sceneAt(s.world, s.statics, 0.0),
-                              placed(s.configured.footprint_m, s.true_pose))) {
+  s.scene = detail::sceneAt(s.world, s.statics, 0.0);
+  if (detail::polygonCollides(s.scene, placed(s.configured.footprint_m, s.true_pose))) {
     throw core::ConfigError(s.world.file, "start",
                             "the robot's footprint at the start collides with the world");
   }
@@ -198,7 +199,7 @@ Simulator::Simulator(World world, core::RobotConfig configured, SimOptions optio
     }
   }
   if (s.options.render_camera) {
-    s.renderer = std::make_unique<detail::CameraRenderer>(s.true_camera);
+    s.renderer = detail::CameraRenderer::shared(s.true_camera);
   }
   s.sampleScan(0.0);
   s.sampleFrame(0.0);

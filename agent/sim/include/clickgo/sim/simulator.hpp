@@ -1,6 +1,24 @@
 #pragma once
 /// @file simulator.hpp
 /// @brief The built-in simulator (SPEC §2): differential drive, lidar, camera, movers.
+///
+/// Behaviour worth knowing (the details live in agent/sim/README.md):
+/// - Base: the command is clamped to the TRUE robot's max_speed_mps / max_turn_rate_dps and
+///   reached at max_accel_mps2 (linear) and max_accel_mps2 / 0.25 m (angular, rad/s^2);
+///   integrated as exact arcs per physics sub-step. The last command is held forever (the
+///   agent's safety layer is the watchdog); a non-finite command counts as a stop.
+/// - Odometry: its frame is the start pose (it starts at 0, 0, 0). Each increment is the
+///   true one with distance x (1 + odom_scale_error) and heading + drift x |distance|.
+/// - Lidar: one instantaneous revolution every 1 / lidar_rate_hz, beam i at
+///   -pi + i 2 pi / beams in the sensor frame; sees obstacles at least as tall as the lidar's
+///   z_m, movers and the bounds; NaN = no return within range_max_m.
+/// - Camera: frame k is captured at k / camera_rate_hz (the pose, time and joints are
+///   recorded then) and rendered when taken. joints_deg = the commanded joints (what the
+///   agent believes); the image uses the true joints and the true intrinsics.
+/// - Collision: the footprint against obstacles of any height, movers and the bounds is
+///   checked every sub-step; a sub-step that would collide is not taken (the robot stops
+///   where it was) and collided() latches. Moving away afterwards is allowed.
+/// - All methods are thread-safe; step() is meant to be called from one thread.
 
 #include <cstdint>
 #include <memory>
@@ -16,6 +34,7 @@
 
 namespace clickgo::sim {
 
+/// @brief The noise profiles of SPEC §2.
 enum class NoiseKind { ideal, realistic };
 /// Parses "ideal" / "realistic"; throws std::invalid_argument otherwise.
 NoiseKind parseNoiseKind(const std::string& name);
@@ -31,27 +50,34 @@ struct NoiseDraw {
   double odom_heading_drift_rad_per_m = 0.0;
   double lidar_sigma_m = 0.0;
 };
+/// @brief Draws a trial's noise (all zero for ideal; every chain joint gets an offset entry).
 NoiseDraw drawNoise(NoiseKind kind, const core::RobotConfig& robot, std::mt19937_64& rng);
 
+/// @brief Simulation options. The seed draws the NoiseDraw and the lidar noise stream.
 struct SimOptions {
   NoiseKind noise = NoiseKind::ideal;
   std::uint64_t seed = 1;
   double physics_dt_s = 0.005;
   double lidar_rate_hz = 10.0;
   double camera_rate_hz = 30.0;
-  bool render_camera = true;  ///< the bench may switch rendering off
+  bool render_camera = true;  ///< false: frames still come (ids, stamps, joints), bgr empty
 };
 
+/// @brief The simulated robot in its world; a RobotDriver driven by step().
 class Simulator final : public agent::RobotDriver {
  public:
+  /// @brief Throws core::ConfigError (key "start") if the robot starts in collision.
   /// @param configured the robot file as the agent knows it; the true robot differs from it
   ///        by the noise draw (camera intrinsics, joints, odometry).
   Simulator(World world, core::RobotConfig configured, SimOptions options);
   ~Simulator() override;
 
-  /// Advances the simulation by dt_s (in physics_dt_s sub-steps) and its clock with it.
+  /// @brief Advances the simulation by dt_s (in physics_dt_s sub-steps, split exactly at the
+  /// sensor sample times) and its clock with it. dt_s <= 0 or non-finite does nothing.
   void step(double dt_s);
+  /// @brief The simulation clock (a ManualClock starting at 0, advanced by step()).
   const agent::Clock& clock() const;
+  /// @brief clock().now_s().
   double time_s() const;
 
   // RobotDriver
@@ -63,18 +89,24 @@ class Simulator final : public agent::RobotDriver {
   core::JointValues joints() const override;
 
   // Ground truth (for the bench, tests and sim_truth logs)
+  /// @brief The world as loaded.
   const World& world() const;
+  /// @brief The true pose in the world frame.
   core::Pose2D truePose() const;
+  /// @brief True once the footprint has touched anything (latched).
   bool collided() const;
+  /// @brief True distance driven (sum of |ds|), metres.
   double pathLength_m() const;
+  /// @brief This trial's noise draw.
   const NoiseDraw& noise() const;
   /// The true camera rig (perturbed intrinsics) and true joints (with offsets).
   core::CameraRig trueRig() const;
   core::JointValues trueJoints() const;
-  /// Where a world floor point appears in the true camera now (OpenCV projection);
-  /// nullopt if behind the camera or outside the image.
+  /// @brief Where a world floor point appears in the true camera now (cv::projectPoints);
+  /// nullopt if behind the camera, outside the field of view or outside [0, w-1] x [0, h-1].
+  /// Occlusion is not considered (a point behind a wall still has a pixel).
   std::optional<core::Pixel> truePixelOf(const Eigen::Vector2d& world_point_m) const;
-  /// Renders a frame now (independent of the camera rate).
+  /// @brief Renders a frame now (independent of the camera rate), even with render_camera off.
   cv::Mat renderNow() const;
 
  private:

@@ -48,6 +48,50 @@ void CameraModel::precompute() {
     rd_max_ = std::numeric_limits<double>::infinity();
   }
   setUndistortTolerancePx(tol_px_);
+  buildGuessTable();
+}
+
+void CameraModel::buildGuessTable() {
+  // Distorted radii worth tabulating: the image corners with a margin, within the fold.
+  double rd_lim = 2.0;
+  if (k_.width_px > 0 && k_.height_px > 0 && k_.fx > 0.0 && k_.fy > 0.0) {
+    const double du = std::max(std::abs(k_.cx), std::abs(k_.width_px - k_.cx)) / k_.fx;
+    const double dv = std::max(std::abs(k_.cy), std::abs(k_.height_px - k_.cy)) / k_.fy;
+    rd_lim = 1.25 * std::hypot(du, dv);
+  }
+  rd_lim = std::min(rd_lim, rd_max_);
+  guess_table_.reset();
+  guess_s_max_ = 0.0;
+  guess_inv_step_ = 0.0;
+  if (!(rd_lim > 0.0) || !std::isfinite(rd_lim)) {
+    return;
+  }
+  const auto& d = k_.distortion;
+  auto g = [&d](double r) {
+    const double s = r * r;
+    return r * (1.0 + s * (d[0] + s * (d[1] + s * d[4])));
+  };
+  constexpr int kEntries = 512;
+  auto table = std::make_shared<std::vector<double>>(kEntries + 1);
+  const double s_max = rd_lim * rd_lim;
+  const double r_hi_limit = std::isfinite(r_valid_) ? r_valid_ : 1e3;
+  (*table)[0] = 1.0;
+  double r_prev = 0.0;
+  for (int i = 1; i <= kEntries; ++i) {
+    const double rd = std::sqrt(s_max * i / kEntries);
+    // g is increasing on [0, r_valid]: bisection from the previous root.
+    double lo = r_prev;
+    double hi = r_hi_limit;
+    for (int it = 0; it < 200 && hi - lo > 1e-15 * (1.0 + hi); ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (g(mid) < rd ? lo : hi) = mid;
+    }
+    r_prev = lo;
+    (*table)[static_cast<size_t>(i)] = lo / rd;
+  }
+  guess_table_ = std::move(table);
+  guess_s_max_ = s_max;
+  guess_inv_step_ = kEntries / s_max;
 }
 
 void CameraModel::setUndistortTolerancePx(double tol_px) {
@@ -116,7 +160,19 @@ std::optional<Eigen::Vector2d> CameraModel::undistort(const Eigen::Vector2d& dn)
   }
   double x = xd;
   double y = yd;
-  {
+  if (guess_table_ && rd2 < guess_s_max_) {
+    // Radial inverse from the table (linear interpolation in rd^2), minus the tangential
+    // shift at the distorted point: usually within 0.01 px, so one Newton step suffices.
+    const double f = rd2 * guess_inv_step_;
+    const size_t i = static_cast<size_t>(f);
+    const double w = f - static_cast<double>(i);
+    const std::vector<double>& t = *guess_table_;
+    const double scale = t[i] + w * (t[i + 1] - t[i]);
+    const double dx0 = 2.0 * p1 * xd * yd + p2 * (rd2 + 2.0 * xd * xd);
+    const double dy0 = p1 * (rd2 + 2.0 * yd * yd) + 2.0 * p2 * xd * yd;
+    x = (xd - dx0) * scale;
+    y = (yd - dy0) * scale;
+  } else {
     const double radial0 = 1.0 + rd2 * (k1 + rd2 * (k2 + rd2 * k3));
     const double dx0 = 2.0 * p1 * xd * yd + p2 * (rd2 + 2.0 * xd * xd);
     const double dy0 = p1 * (rd2 + 2.0 * yd * yd) + 2.0 * p2 * xd * yd;

@@ -3,8 +3,10 @@
 /// @brief Pinhole camera with OpenCV's plumb_bob distortion (paper eq. 1-2).
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "clickgo/core/types.hpp"
 
@@ -63,6 +65,7 @@ class CameraModel {
 
  private:
   void precompute();
+  void buildGuessTable();
 
   CameraIntrinsics k_;
   double r_valid_ = 0.0;   ///< max valid undistorted normalized radius
@@ -70,6 +73,11 @@ class CameraModel {
   double rd_max_ = 0.0;    ///< distorted radius at r_valid_ (no solution beyond it)
   double tol_px_ = 1e-4;
   double tol2_px_ = 1e-8;  ///< squared tolerance, px^2
+  /// Initial guess table: r / rd of the radial-only inverse, sampled uniformly in rd^2 on
+  /// [0, guess_s_max_]; shared between copies.
+  std::shared_ptr<const std::vector<double>> guess_table_;
+  double guess_s_max_ = 0.0;
+  double guess_inv_step_ = 0.0;
 };
 
 }  // namespace clickgo::core

@@ -33,6 +33,11 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"ideal", "realistic"}))
       ->capture_default_str();
   app.add_option("--json", json_out, "write the JSON report to this file");
+  std::string nav_config;
+  app.add_option("--nav-config", nav_config, "navigator ini (default resources/nav/reactive.ini)");
+  bool direct_goal = false;
+  app.add_flag("--direct-goal", direct_goal,
+               "give the world's goal on the floor instead of a simulated click");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -51,6 +56,8 @@ int main(int argc, char** argv) {
     bench::RunOptions options;
     options.noise = sim::parseNoiseKind(noise);
     options.seed = seed;
+    options.operator_click = !direct_goal;
+    options.navigator_ini = nav_config;
     std::vector<bench::TrialResult> results;
     for (int i = 0; i < trials; ++i) {
       results.push_back(bench::runTrial(world, robot, options, i));

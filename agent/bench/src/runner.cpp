@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <iomanip>
 #include <random>
 #include <sstream>
@@ -20,6 +21,13 @@ using WallClock = std::chrono::steady_clock;
 
 double seconds(WallClock::duration d) {
   return std::chrono::duration<double>(d).count();
+}
+
+/// CPU time of the calling thread (excludes time other processes hold the cores).
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 /// The floor mark containing the goal, if any (the paper's target area).
@@ -81,9 +89,11 @@ TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
   std::optional<std::uint64_t> latest_frame;
 
   const auto t_run = WallClock::now();
+  const double cpu_run = threadCpuSeconds();
   auto cycle = [&]() {
     simulator.step(dt);
     const auto c0 = WallClock::now();
+    const double cpu0 = threadCpuSeconds();
     if (auto o = simulator.latestOdometry())
       controller.onOdometry(*o);
     if (auto s = simulator.takeScan())
@@ -93,6 +103,7 @@ TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
       latest_frame = f->frame_id;
     }
     const nav::VelocityCommand cmd = controller.tick();
+    r.cycle_cpu_times_s.push_back(threadCpuSeconds() - cpu0);
     r.cycle_times_s.push_back(seconds(WallClock::now() - c0));
     simulator.commandVelocity(cmd.v_mps, cmd.w_radps);
   };
@@ -105,7 +116,14 @@ TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
   const auto pixel = simulator.truePixelOf(goal_xy);
   const double click_time = simulator.time_s();
   bool accepted = false;
-  if (!pixel) {
+  if (!options.operator_click) {
+    const nav::GoalResult g =
+        controller.submitGoalOdom(static_cast<std::uint64_t>(trial_index) + 1,
+                                  core::compose(core::inverse(world.start), world.goal), false);
+    accepted = g.accepted;
+    if (!accepted)
+      r.reason = "refused: " + std::string(core::refusalCode(g.refusal));
+  } else if (!pixel) {
     r.reason = "the goal is not visible in the camera";
   } else if (!latest_frame) {
     r.reason = "no camera frame";
@@ -151,6 +169,7 @@ TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
     r.final_state = "refused";
   }
   r.wall_time_s = seconds(WallClock::now() - t_run);
+  r.cpu_time_s = threadCpuSeconds() - cpu_run;
   r.sim_time_s = simulator.time_s();
   r.time_s = end_time - click_time;
   const core::Pose2D truth = simulator.truePose();
@@ -184,8 +203,8 @@ Summary summarize(const sim::World& world, const core::RobotConfig& robot,
               robot.max_speed_mps, robot.max_accel_mps2);
   if (trials.empty())
     return s;
-  std::vector<double> cycles;
-  double sim_t = 0.0, wall_t = 0.0;
+  std::vector<double> cycles, cpu_cycles;
+  double sim_t = 0.0, wall_t = 0.0, cpu_t = 0.0;
   int successes = 0;
   for (const auto& t : trials) {
     s.mean_pos_err_m += t.posError();
@@ -195,6 +214,8 @@ Summary summarize(const sim::World& world, const core::RobotConfig& robot,
     s.collisions += t.collided ? 1 : 0;
     successes += t.success ? 1 : 0;
     cycles.insert(cycles.end(), t.cycle_times_s.begin(), t.cycle_times_s.end());
+    cpu_cycles.insert(cpu_cycles.end(), t.cycle_cpu_times_s.begin(), t.cycle_cpu_times_s.end());
+    cpu_t += t.cpu_time_s;
     sim_t += t.sim_time_s;
     wall_t += t.wall_time_s;
     s.mean_init_s += t.init_time_s;
@@ -208,7 +229,10 @@ Summary summarize(const sim::World& world, const core::RobotConfig& robot,
   s.cycle_median_ms = 1e3 * percentile(cycles, 0.5);
   s.cycle_p99_ms = 1e3 * percentile(cycles, 0.99);
   s.cycle_max_ms = 1e3 * percentile(cycles, 1.0);
+  s.cycle_cpu_median_ms = 1e3 * percentile(cpu_cycles, 0.5);
+  s.cycle_cpu_p99_ms = 1e3 * percentile(cpu_cycles, 0.99);
   s.speed_x_realtime = wall_t > 0.0 ? sim_t / wall_t : 0.0;
+  s.cpu_speed_x_realtime = cpu_t > 0.0 ? sim_t / cpu_t : 0.0;
   return s;
 }
 
@@ -245,7 +269,10 @@ nlohmann::json toJson(const sim::World& world, const std::string& robot_file,
   j["timing"] = {{"control_cycle_median_ms", s.cycle_median_ms},
                  {"control_cycle_p99_ms", s.cycle_p99_ms},
                  {"control_cycle_max_ms", s.cycle_max_ms},
+                 {"control_cycle_cpu_median_ms", s.cycle_cpu_median_ms},
+                 {"control_cycle_cpu_p99_ms", s.cycle_cpu_p99_ms},
                  {"bench_speed_x_realtime", s.speed_x_realtime},
+                 {"bench_cpu_speed_x_realtime", s.cpu_speed_x_realtime},
                  {"navigator_init_mean_s", s.mean_init_s}};
   if (const auto p = paperFigures(world.name)) {
     j["paper"] = {{"table", p->table},
@@ -285,9 +312,10 @@ std::string humanTable(const sim::World& world, const Summary& s) {
   os << std::setprecision(2) << "  time / t_min "
      << (s.t_min_s > 0 ? s.mean_time_s / s.t_min_s : 0.0) << "   control cycle median "
      << std::setprecision(3) << s.cycle_median_ms << " ms, p99 " << s.cycle_p99_ms << " ms, max "
-     << s.cycle_max_ms << " ms   bench speed " << std::setprecision(1) << s.speed_x_realtime
-     << "x real time (navigator init " << std::setprecision(2) << s.mean_init_s
-     << " s per trial, not counted)\n";
+     << s.cycle_max_ms << " ms (wall); CPU median " << s.cycle_cpu_median_ms << " ms, p99 "
+     << s.cycle_cpu_p99_ms << " ms\n  bench speed " << std::setprecision(1) << s.speed_x_realtime
+     << "x real time (wall), " << s.cpu_speed_x_realtime << "x (CPU time) (navigator init "
+     << std::setprecision(2) << s.mean_init_s << " s per trial, not counted)\n";
   return os.str();
 }
 

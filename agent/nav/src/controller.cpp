@@ -69,6 +69,64 @@ struct Controller::Impl {
   double best_distance_time_s = 0.0;
   double goal_start_s = 0.0;
   double stale_since_s = -1.0;
+  bool detour_active = false;
+  core::Pose2D detour_from;
+  double detour_start_s = 0.0;
+  double detour_end_s = -1e9;
+
+  /// Free length along a direction (base frame) in a corridor as wide as the robot.
+  double freeLength(double dir_rad, const std::vector<Eigen::Vector2d>& obstacles) const {
+    double half_width = 0.0;
+    for (const auto& v : robot.footprint_m)
+      half_width = std::max(half_width, std::abs(v.y()));
+    half_width += 0.05;
+    double free_m = 3.0;
+    const double c = std::cos(dir_rad), sn = std::sin(dir_rad);
+    for (const auto& p : obstacles) {
+      const double along = c * p.x() + sn * p.y();
+      const double across = -sn * p.x() + c * p.y();
+      if (along > 0.0 && std::abs(across) < half_width)
+        free_m = std::min(free_m, along);
+    }
+    return free_m;
+  }
+
+  void startDetour(double now, const core::Pose2D& pose,
+                   const std::vector<Eigen::Vector2d>& obstacles) {
+    const core::Pose2D rel = core::compose(core::inverse(pose), status.goal_odom);
+    const double bearing = std::atan2(rel.y_m, rel.x_m);
+    double footprint_radius = 0.0;
+    for (const auto& v : robot.footprint_m)
+      footprint_radius = std::max(footprint_radius, v.norm());
+    // The freer side (judged square to the goal), then the smallest turn away from the goal
+    // direction that leaves at least half a metre of free way.
+    const double side =
+        freeLength(bearing + 1.57, obstacles) >= freeLength(bearing - 1.57, obstacles) ? 1.0 : -1.0;
+    double best_dir = bearing + side * 1.57, len = 0.0;
+    for (const double off : {0.8, 1.0, 1.2, 1.4, 1.57, 1.8, 2.1}) {
+      const double dir = bearing + side * off;
+      len = std::min(1.0, freeLength(dir, obstacles) - footprint_radius - 0.05);
+      best_dir = dir;
+      if (len >= 0.5)
+        break;
+    }
+    detour_end_s = now;  // do not retry at once even when no detour is possible
+    if (len < 0.3)
+      return;
+    const core::Pose2D via =
+        core::compose(pose, core::Pose2D{len * std::cos(best_dir), len * std::sin(best_dir), 0.0});
+    detour_active = true;
+    detour_from = pose;
+    detour_start_s = now;
+    navigator->navigateTo(via);
+  }
+
+  void endDetour(double now) {
+    detour_active = false;
+    detour_end_s = now;
+    best_distance_time_s = std::max(best_distance_time_s, now - 2.0);
+    navigator->navigateTo(status.goal_odom);
+  }
 
   Impl(const agent::Clock& c, core::RobotConfig r, ControllerConfig cfg)
       : clock(c),
@@ -130,6 +188,8 @@ struct Controller::Impl {
     goal_start_s = clock.now_s();
     best_distance_m = distanceToGoal();
     best_distance_time_s = goal_start_s;
+    detour_active = false;
+    detour_end_s = -1e9;
     status.distance_left_m = best_distance_m;
     stale_since_s = -1.0;
     setState(NavState::navigating, "");
@@ -220,14 +280,27 @@ struct Controller::Impl {
                status.reason);
       return {c.v_mps, c.w_radps};
     }
-    // Reactive navigation.
+    // Reactive navigation. A symmetric dilemma (e.g. a block right ahead) can make the
+    // reactive method hesitate between both sides: after a short time without progress,
+    // commit to the freer side with a temporary via point (a detour).
+    navigator->setState(now, pose, v, w);
+    if (detour_active) {
+      const double moved = std::hypot(pose.x_m - detour_from.x_m, pose.y_m - detour_from.y_m);
+      if (moved > 0.6 || now - detour_start_s > 5.0)
+        endDetour(now);
+    } else if (now - best_distance_time_s > 2.5 && now - detour_end_s > 2.0) {
+      startDetour(now, pose, obstacles);
+    }
     if (!navigator->active())
       navigator->navigateTo(status.goal_odom);
-    navigator->setState(now, pose, v, w);
     navigator->setObstacles(obstacles, robot.lidar.z_m, true);
     const NavStep s = navigator->step();
     if (s.kind == NavStep::Kind::failed) {
       finish(NavState::failed, s.reason);
+      return {};
+    }
+    if (s.kind == NavStep::Kind::reached && detour_active) {
+      endDetour(now);
       return {};
     }
     if (s.kind == NavStep::Kind::reached) {

@@ -6,6 +6,7 @@
 
 #include "clickgo/core/goal_check.hpp"
 #include "clickgo/core/projection.hpp"
+#include "clickgo/nav/final_approach.hpp"
 
 namespace clickgo::nav {
 
@@ -70,29 +71,28 @@ std::optional<core::LidarView> viewFrom(const ClickContext& ctx, const core::Pos
   return core::makeLidarView(angles, ranges, s.range_max_m, s.sensor_pose, target_T_scanbase);
 }
 
-/// on_obstacle with the footprint, unreachable with the footprint grown by the margin.
-core::Refusal checkPoint(const Eigen::Vector2d& point_base, double yaw_base,
-                         const core::LidarView& view, const ClickContext& ctx) {
+/// Footprint checks at a floor point: on_obstacle when a lidar point lies inside the
+/// footprint placed there, unreachable when one lies within the clearance margin of it.
+core::Refusal checkFootprint(const Eigen::Vector2d& point_base, double yaw_base,
+                             const core::LidarView& view, const ClickContext& ctx) {
   const core::Polygon2D& fp = ctx.robot->footprint_m;
-  const core::Refusal r = core::checkFloorPoint(point_base, view, fp, yaw_base);
-  if (r != core::Refusal::none)
-    return r;
-  // Grown footprint: the robot needs some clearance to stop there.
-  core::Polygon2D grown;
-  Eigen::Vector2d c = Eigen::Vector2d::Zero();
-  for (const auto& v : fp)
-    c += v;
-  c /= static_cast<double>(fp.size());
-  for (const auto& v : fp) {
-    const Eigen::Vector2d dir = v - c;
-    const double n = dir.norm();
-    grown.push_back(n > 0 ? Eigen::Vector2d(v + dir / n * ctx.clearance_margin_m * std::sqrt(2.0))
-                          : v);
+  const core::Pose2D at_goal{point_base.x(), point_base.y(), yaw_base};
+  const core::Pose2D to_local = core::inverse(at_goal);
+  const std::size_t n = std::min(view.angles_rad.size(), view.ranges_m.size());
+  core::Refusal worst = core::Refusal::none;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = view.ranges_m[i];
+    if (!std::isfinite(r) || r <= 0.0 || r >= view.range_max_m)
+      continue;
+    const Eigen::Vector2d p = view.origin_m + r * Eigen::Vector2d(std::cos(view.angles_rad[i]),
+                                                                  std::sin(view.angles_rad[i]));
+    const Eigen::Vector2d local = core::transformPoint(to_local, p);
+    if (pointInInflatedPolygon(fp, local, 0.0))
+      return core::Refusal::on_obstacle;
+    if (pointInInflatedPolygon(fp, local, ctx.clearance_margin_m))
+      worst = core::Refusal::unreachable;
   }
-  if (core::checkFloorPoint(point_base, view, grown, yaw_base) != core::Refusal::none) {
-    return core::Refusal::unreachable;
-  }
-  return core::Refusal::none;
+  return worst;
 }
 
 }  // namespace
@@ -130,7 +130,7 @@ GoalResult evaluateClick(const ClickGoal& goal, const ClickContext& ctx) {
     if (!hit.ok())
       return refuse(hit.refusal);
     if (view) {
-      const core::Refusal r = checkPoint(hit.point_m, yaw_base, *view, ctx);
+      const core::Refusal r = checkFootprint(hit.point_m, yaw_base, *view, ctx);
       if (r != core::Refusal::none)
         return refuse(r);
     }
@@ -157,7 +157,7 @@ GoalResult evaluateOdomGoal(const core::Pose2D& goal_odom, const core::Pose2D& p
     const core::Pose2D rel = core::compose(core::inverse(pose_now), goal_odom);
     const auto view = viewFrom(ctx, pose_now);
     if (view) {
-      const core::Refusal r = checkPoint({rel.x_m, rel.y_m}, rel.yaw_rad, *view, ctx);
+      const core::Refusal r = checkFootprint({rel.x_m, rel.y_m}, rel.yaw_rad, *view, ctx);
       if (r != core::Refusal::none)
         return refuse(r);
     }

@@ -24,6 +24,7 @@ struct RunOptions {
   std::string navigator_ini;       ///< empty = the default resources/nav/reactive.ini
   std::string ptg_cache_dir;       ///< empty = per-configuration temp dir
   bool use_scan_matching = true;
+  bool operator_click = true;  ///< false: the goal is given on the floor (no camera)
 };
 
 /// @brief One trial (SPEC §2 fields plus diagnostics).
@@ -34,12 +35,14 @@ struct TrialResult {
   double path_m = 0.0;
   bool collided = false;
   bool success = false;
-  std::string reason;                 ///< why it failed, or "" when it succeeded
-  std::string final_state;            ///< navigation state at the end
-  std::vector<double> cycle_times_s;  ///< wall time of each control cycle
-  double sim_time_s = 0.0;            ///< simulated time of the run
-  double wall_time_s = 0.0;           ///< wall time of the run (without the navigator's init)
-  double init_time_s = 0.0;           ///< wall time of the controller construction
+  std::string reason;                     ///< why it failed, or "" when it succeeded
+  std::string final_state;                ///< navigation state at the end
+  std::vector<double> cycle_times_s;      ///< wall time of each control cycle
+  std::vector<double> cycle_cpu_times_s;  ///< thread CPU time of each control cycle
+  double sim_time_s = 0.0;                ///< simulated time of the run
+  double wall_time_s = 0.0;               ///< wall time of the run (without the navigator's init)
+  double cpu_time_s = 0.0;                ///< thread CPU time of the run (without the init)
+  double init_time_s = 0.0;               ///< wall time of the controller construction
   double posError() const;
 };
 
@@ -49,8 +52,10 @@ struct Summary {
   double mean_pos_err_m = 0.0, max_pos_err_m = 0.0, mean_abs_dyaw_rad = 0.0;
   double mean_time_s = 0.0, t_min_s = 0.0, success_rate = 0.0;
   int collisions = 0;
-  double cycle_median_ms = 0.0, cycle_p99_ms = 0.0, cycle_max_ms = 0.0;
-  double speed_x_realtime = 0.0;
+  double cycle_median_ms = 0.0, cycle_p99_ms = 0.0, cycle_max_ms = 0.0;  ///< wall time
+  double cycle_cpu_median_ms = 0.0, cycle_cpu_p99_ms = 0.0;              ///< CPU time
+  double speed_x_realtime = 0.0;      ///< simulated time / wall time
+  double cpu_speed_x_realtime = 0.0;  ///< simulated time / CPU time (unloaded machine)
   double mean_init_s = 0.0;
 };
 

@@ -4,7 +4,8 @@
 ///
 /// main() forks an echo process before any DDS thread exists. The echo answers each
 /// heartbeat, and for each video frame sends back how long the frame took (both processes
-/// read the same system clock). Run: bench_transport [--benchmark_filter=...].
+/// read the same system clock). Run: bench_transport [--udp] [--benchmark_filter=...];
+/// --udp turns shared memory off, so the figures are those of the UDP (network) path.
 
 #include <benchmark/benchmark.h>
 #include <signal.h>
@@ -17,6 +18,7 @@
 #include <cstdio>
 #include <map>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -29,6 +31,7 @@ using namespace clickgo::transport;
 
 constexpr int kDomain = 150;  // outside the tests' 100..149
 constexpr const char* kRobot = "bench";
+bool g_udp_only = false;
 
 double nowS() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -40,6 +43,7 @@ NodeOptions options(const char* name) {
   o.robot_id = kRobot;
   o.participant_name = name;
   o.loopback_only = true;
+  o.shared_memory = !g_udp_only;
   return o;
 }
 
@@ -237,6 +241,16 @@ BENCHMARK(BM_VideoStream)->Arg(30)->Arg(60)->Iterations(1)->Unit(benchmark::kMil
 }  // namespace
 
 int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--udp") {
+      g_udp_only = true;
+      for (int j = i; j + 1 < argc; ++j) {
+        argv[j] = argv[j + 1];
+      }
+      --argc;
+      break;
+    }
+  }
   const pid_t echo = ::fork();  // before any DDS thread exists
   if (echo < 0) {
     std::perror("fork");

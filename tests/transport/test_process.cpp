@@ -2,9 +2,11 @@
 /// @brief A peer in another process: a crash (SIGKILL) and a clean stop (SIGTERM) are both
 /// noticed by the readers; a clean stop leaves no /dev/shm files behind.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -102,12 +104,24 @@ TEST(Process, AKilledPeerIsNoticed) {
   EXPECT_TRUE(waitUntil([&] { return watch.linkLost(); }, 1.5));
   EXPECT_TRUE(waitUntil([&] { return !watch.robots.gone().empty(); }, 3.0));
   EXPECT_EQ(watch.robots.gone(), std::vector<std::string>{"peer_1"});
-  // A SIGKILLed process cannot clean up: remove the files only it had mapped.
+  // A SIGKILLed process cannot clean up. Remove its segments: those whose owner lock
+  // ("<segment>_el", held by the creating process while it lives) nobody holds any more.
+  (void)our_files;
   for (const auto& f : child_files) {
-    if (our_files.count(f) == 0) {
+    if (f.find("/fastrtps_port") != std::string::npos || f.find("/sem.") != std::string::npos) {
+      continue;  // ports are shared with the live participants of this test
+    }
+    const std::string lock_file = f + "_el";
+    const int fd = ::open(lock_file.c_str(), O_RDWR);
+    if (fd < 0) {
+      continue;
+    }
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
       std::error_code ec;
       std::filesystem::remove(f, ec);
+      std::filesystem::remove(lock_file, ec);
     }
+    ::close(fd);
   }
 }
 

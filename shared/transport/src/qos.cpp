@@ -189,7 +189,11 @@ dds::DomainParticipantQos participantQos(const NodeOptions& options) {
   if (options.loopback_only) {
     udp->interfaceWhiteList = {"127.0.0.1"};
   }
-  pq.transport().user_transports = {shm, udp};  // UDP is still needed for discovery
+  if (options.shared_memory) {
+    pq.transport().user_transports = {shm, udp};  // UDP is still needed for discovery
+  } else {
+    pq.transport().user_transports = {udp};
+  }
 
   if (!options.security_dir.empty()) {
     addSecurity(options.security_dir, &pq);

@@ -5,6 +5,16 @@
 /// One Node is one DomainParticipant. Per-robot topics live in partition "robot.<robot_id>";
 /// clickgo/robots lives in the default partition. The QoS of every topic is fixed in one
 /// place (qos.cpp) after SPEC §5. Callbacks run on Fast DDS threads: keep them short.
+///
+/// Things worth knowing:
+/// - A reader also matches the writers of its own Node on the same topic (heartbeat goes
+///   both ways): filter your own samples (e.g. by sender_id); on_matched counts them too.
+/// - Incoming values are delivered as they are (NaN included); only sizes are bounded:
+///   a sample over the limits (JPEG > 4 MB, > 10000 beams, > 100000 path poses, lists
+///   > 256 items, strings > 4 KB; robot_description: footprint <= 256 vertices, chain,
+///   joints and joint limits <= 32) is dropped and logged, and write() refuses to send one.
+/// - Writers and readers may outlive their Node; write() then returns false.
+/// - Fast DDS exits the process on a domain id above 232: the constructor refuses them.
 
 #include <functional>
 #include <memory>
@@ -28,6 +38,9 @@ struct NodeOptions {
   std::string security_dir;      ///< DDS Security files (see docs/SECURITY.md); empty = off
   bool loopback_only = false;    ///< UDP on 127.0.0.1 only plus SHM (tests)
   double lease_duration_s = 2.0; ///< participant lease (link-loss detection of a dead peer)
+  /// false: UDP only, no shared memory (measures the network path; talks to Fast DDS 3
+  /// peers on the same host, whose SHM is incompatible).
+  bool shared_memory = true;
 };
 
 /// Which topic a message type goes on (name and QoS), by message type.
@@ -51,15 +64,20 @@ template <> struct TopicOf<CmdGoal> { static constexpr TopicId id = TopicId::cmd
 template <> struct TopicOf<CmdControl> { static constexpr TopicId id = TopicId::cmd_control; };
 template <> struct TopicOf<Heartbeat> { static constexpr TopicId id = TopicId::heartbeat; };
 
-/// Reader events. Any may be empty.
+/// Reader events. Any may be empty. Exceptions thrown by a callback are caught and logged.
 template <class M>
 struct ReaderCallbacks {
   std::function<void(const M&)> on_data;
-  /// For the robots topic: an announcing writer went away (its robot id, if known).
+  /// For the robots topic: an announced robot went away, once per announcement: its agent
+  /// stopped (writer deleted, participant gone) or lost liveliness (killed: ~1 s lease).
   std::function<void(const std::string& robot_id)> on_instance_gone;
-  std::function<void()> on_deadline_missed;     ///< cmd_velocity: no sample within 0.2 s
-  std::function<void(bool alive)> on_liveliness; ///< writer liveliness changed
-  std::function<void(int matched_writers)> on_matched;
+  /// cmd_velocity: no sample within 0.2 s; fires again every 0.2 s while none arrives
+  /// (starts after the first sample).
+  std::function<void()> on_deadline_missed;
+  /// Topics with liveliness (cmd_velocity 0.5 s lease, robots 1 s): false when a live
+  /// writer was lost (killed, frozen process, or deleted), true when one became alive.
+  std::function<void(bool alive)> on_liveliness;
+  std::function<void(int matched_writers)> on_matched;  ///< current number of writers
 };
 
 namespace detail {
@@ -103,8 +121,11 @@ class Node {
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
 
+  /// Throws TransportError for a per-robot topic when options().robot_id is empty, or when
+  /// Fast DDS refuses (e.g. DDS Security permissions deny the topic).
   template <class M>
   std::unique_ptr<Writer<M>> createWriter();
+  /// As createWriter(). The callbacks are called from Fast DDS threads.
   template <class M>
   std::unique_ptr<Reader<M>> createReader(ReaderCallbacks<M> callbacks);
 

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 
+#include "clickgo/core/goal_check.hpp"
 #include "sim_test_support.hpp"
 
 namespace clickgo::sim::test {
@@ -72,11 +73,20 @@ TEST(Worlds, PaperExperimentsAsDescribed) {
   ASSERT_EQ(d.obstacles.size(), 2u);
   const double gap = std::abs(d.obstacles[1].from_m.y() - d.obstacles[0].to_m.y());
   EXPECT_NEAR(gap, 0.8, 0.05);
-  // Block: 1 x 1 m, standing on the straight line, tall enough for the lidar.
+  // Block: 1 x 1 m, standing in the swept path of a straight drive (by at least 10 cm) but
+  // beside the line itself (so that the goal is clickable), tall enough for the lidar.
   const World b = loadWorld(worldPath("block"));
   ASSERT_EQ(b.obstacles.size(), 1u);
   EXPECT_EQ(b.obstacles[0].size_m, Eigen::Vector2d(1.0, 1.0));
-  EXPECT_LT(std::abs(b.obstacles[0].center_m.y()), 0.5);
+  double half_width = 0.0;
+  for (const auto& p : webot().footprint_m) {
+    half_width = std::max(half_width, std::abs(p.y()));
+  }
+  const double edge = std::abs(b.obstacles[0].center_m.y()) - 0.5;
+  EXPECT_GT(edge, 0.0);
+  EXPECT_LT(edge, half_width - 0.1);
+  EXPECT_GT(b.obstacles[0].center_m.x() - 0.5, 0.0);
+  EXPECT_LT(b.obstacles[0].center_m.x() + 0.5, b.goal.x_m);
   EXPECT_GT(b.obstacles[0].height_m, webot().lidar.z_m);
   // Office: cluttered, a person, a goal 4-5 m away.
   const World o = loadWorld(worldPath("office"));
@@ -115,6 +125,37 @@ TEST(Worlds, TheGoalMarkIsVisibleFromTheStart) {
       const auto frame = sim.takeFrame();
       ASSERT_TRUE(frame);
       EXPECT_TRUE(goalMarkVisible(sim, frame->bgr)) << f << " seed " << seed;
+    }
+  }
+}
+
+/// core's on_obstacle check on the first scan: every goal can be clicked from the start,
+/// except in wall_click, where the click must be refused.
+TEST(Worlds, TheGoalIsClickableFromTheStartExceptBehindTheWall) {
+  const core::RobotConfig robot = webot();
+  for (const std::string& f : allWorldFiles()) {
+    const World w = loadWorld(f);
+    for (std::uint64_t seed : {0u, 1u, 2u}) {
+      SimOptions o;
+      o.noise = seed == 0 ? NoiseKind::ideal : NoiseKind::realistic;
+      o.seed = seed;
+      o.render_camera = false;
+      Simulator sim(w, robot, o);
+      const auto scan = sim.takeScan();
+      ASSERT_TRUE(scan);
+      std::vector<double> angles, ranges;
+      for (std::size_t i = 0; i < scan->ranges_m.size(); ++i) {
+        angles.push_back(scan->angle_min_rad + static_cast<double>(i) * scan->angle_increment_rad);
+        ranges.push_back(scan->ranges_m[i]);
+      }
+      const core::LidarView view =
+          core::makeLidarView(angles, ranges, scan->range_max_m, scan->sensor_pose);
+      const core::Pose2D goal = core::compose(core::inverse(w.start), w.goal);
+      const core::Refusal r =
+          core::checkFloorPoint({goal.x_m, goal.y_m}, view, robot.footprint_m, goal.yaw_rad);
+      const bool behind_wall = w.name == "wall_click";
+      EXPECT_EQ(r, behind_wall ? core::Refusal::on_obstacle : core::Refusal::none)
+          << f << " seed " << seed << ": " << core::refusalCode(r);
     }
   }
 }

@@ -26,3 +26,9 @@ target_include_directories(clickgo_agent_client
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(clickgo_agent_client PUBLIC clickgo::transport Threads::Threads
   PRIVATE clickgo_warnings)
+
+# clickgo-agent-probe: the agent's figures (latency, CPU, memory, video), printed as JSON.
+add_executable(clickgo-agent-probe tools/probe_main.cpp)
+target_link_libraries(clickgo-agent-probe PRIVATE clickgo::agent_service clickgo::agent_client
+  CLI11::CLI11 nlohmann_json::nlohmann_json clickgo_warnings)
+add_dependencies(clickgo-agent-probe clickgo-agent)

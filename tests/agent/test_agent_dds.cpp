@@ -297,5 +297,20 @@ TEST_F(AgentDds, CommandsStampedBeforeAReconnectAreDropped) {
   EXPECT_EQ(agent_->snapshot().mode, "click");
 }
 
+TEST(AgentRealtime, TheRealtimeFactorScalesSimulatedTime) {
+  AgentOptions o = test::agentOptions();
+  o.realtime_factor = 3.0;
+  std::stringstream log;
+  AgentService agent(o, log);
+  agent.start();
+  const double sim0 = agent.snapshot().sim_time_s;
+  const double t0 = test::steadyNow();
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  const double rate = (agent.snapshot().sim_time_s - sim0) / (test::steadyNow() - t0);
+  agent.stop();
+  EXPECT_GT(rate, 2.0);  // generous: a loaded machine may fall behind a little
+  EXPECT_LT(rate, 3.2);
+}
+
 }  // namespace
 }  // namespace clickgo::service

@@ -1,0 +1,291 @@
+// clickgo-agent-probe: measures the agent's figures (issue 4) and prints them.
+//
+//   clickgo-agent-probe [--robot FILE] [--world FILE] [--seconds S] [--trials N] [--json OUT]
+//
+// Phase 1 runs the real clickgo-agent binary (beside this program) as a child process with a
+// console client attached: agent CPU (from /proc/<pid>/stat) and memory (VmRSS) over S
+// seconds with the simulator at 30 fps, and the video delivered (frames/s, size, latency).
+// Phase 2 runs the agent service in-process: click received -> first motion command, and
+// joystick stream stopped -> command zero / base stopped, over N trials each.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "clickgo/core/projection.hpp"
+#include "clickgo/service/agent_service.hpp"
+#include "clickgo/service/console_client.hpp"
+
+namespace {
+
+using clickgo::service::ConsoleClient;
+
+double steadyNow() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+void sleepFor(double s) {
+  std::this_thread::sleep_for(std::chrono::duration<double>(s));
+}
+
+bool waitUntil(const std::function<bool()>& pred, double timeout_s) {
+  const double end = steadyNow() + timeout_s;
+  while (steadyNow() < end) {
+    if (pred()) {
+      return true;
+    }
+    sleepFor(0.001);
+  }
+  return pred();
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) {
+    return std::nan("");
+  }
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(std::clamp(p, 0.0, 1.0) * (v.size() - 1) + 0.5);
+  return v[i];
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) {
+    s += x;
+  }
+  return v.empty() ? std::nan("") : s / v.size();
+}
+
+/// utime + stime of a process, seconds.
+double cpuSeconds(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto close = text.rfind(')');
+  if (close == std::string::npos) {
+    return std::nan("");
+  }
+  std::istringstream rest(text.substr(close + 2));
+  std::string field;
+  double utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && rest >> field; ++i) {
+    if (i == 14) {
+      utime = std::stod(field);
+    } else if (i == 15) {
+      stime = std::stod(field);
+    }
+  }
+  return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
+double rssMb(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) {
+      return std::stod(line.substr(6)) / 1024.0;
+    }
+  }
+  return std::nan("");
+}
+
+std::string selfDir() {
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
+  if (n <= 0) {
+    return ".";
+  }
+  std::string p(buf, static_cast<std::size_t>(n));
+  return p.substr(0, p.rfind('/'));
+}
+
+std::optional<clickgo::core::Pixel> pixelOf(const clickgo::transport::RobotDescription& d,
+                                            const clickgo::transport::VideoFrame& f,
+                                            const Eigen::Vector2d& world_point) {
+  const auto rig = d.robot.rig();
+  const clickgo::core::Projector proj(rig.camera(), rig.baseToOptical(f.joints_deg),
+                                      d.robot.max_range_m);
+  const auto hit = proj.floorToPixel(
+      clickgo::core::transformPoint(clickgo::core::inverse(f.odom_pose), world_point));
+  if (!hit.ok()) {
+    return std::nullopt;
+  }
+  return hit.pixel;
+}
+
+struct Figures {
+  nlohmann::ordered_json j;
+};
+
+void phaseProcess(const std::string& robot, const std::string& world, double seconds, int domain,
+                  Figures& fig) {
+  const std::string id = "probe" + std::to_string(getpid());
+  const std::string bin = selfDir() + "/clickgo-agent";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = ::open("/dev/null", O_WRONLY);
+    dup2(fd, STDOUT_FILENO);
+    execl(bin.c_str(), bin.c_str(), "--robot", robot.c_str(), "--world", world.c_str(),
+          "--robot-id", id.c_str(), "--domain", std::to_string(domain).c_str(), "--log-json",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  clickgo::service::ConsoleClientOptions o;
+  o.domain_id = domain;
+  o.robot_id = id;
+  ConsoleClient client(o);
+  clickgo::transport::VideoFrame frame;
+  if (!client.waitForFrame(60.0, &frame)) {
+    std::cerr << "probe: no video from the agent\n";
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+    return;
+  }
+  sleepFor(2.0);  // settle
+  client.resetVideoStats();
+  const double cpu0 = cpuSeconds(pid);
+  const double t0 = steadyNow();
+  double rss_max = 0;
+  std::fprintf(stderr, "probe: measuring the agent process for %.0f s ...\n", seconds);
+  while (steadyNow() - t0 < seconds) {
+    sleepFor(0.5);
+    rss_max = std::max(rss_max, rssMb(pid));
+  }
+  const double cpu1 = cpuSeconds(pid);
+  const double elapsed = steadyNow() - t0;
+  const auto video = client.videoStats();
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const double span = video.last_s - video.first_s;
+  auto& j = fig.j["process"];
+  j["seconds"] = elapsed;
+  j["cpu_percent_of_one_core"] = 100.0 * (cpu1 - cpu0) / elapsed;
+  j["rss_mb_max"] = rss_max;
+  j["video_fps"] = video.frames > 1 ? (video.frames - 1) / span : 0.0;
+  j["video_frame_kb_mean"] = video.frames ? video.bytes / 1024.0 / video.frames : 0.0;
+  j["video_mbit_per_s"] = span > 0 ? video.bytes * 8.0 / 1e6 / span : 0.0;
+  j["video_latency_ms_p50"] = 1000.0 * percentile(video.latencies_s, 0.5);
+  j["video_latency_ms_p99"] = 1000.0 * percentile(video.latencies_s, 0.99);
+  j["exit_code_on_sigterm"] = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+void phaseInProcess(const std::string& robot, const std::string& world, int trials, int domain,
+                    Figures& fig) {
+  clickgo::service::AgentOptions o;
+  o.robot_file = robot;
+  o.world_file = world;
+  o.robot_id = "probein" + std::to_string(getpid());
+  o.domain_id = domain;
+  o.loopback_only = true;
+  o.log_json = true;  // into the string stream below, not onto the terminal
+  std::ostringstream log;
+  clickgo::service::AgentService agent(o, log);
+  agent.start();
+  clickgo::service::ConsoleClientOptions c;
+  c.domain_id = domain;
+  c.robot_id = o.robot_id;
+  c.loopback_only = true;
+  ConsoleClient client(c);
+  clickgo::transport::RobotDescription desc;
+  if (!client.waitForDescription(60.0, &desc) ||
+      !waitUntil([&] { return agent.snapshot().link == "up"; }, 10.0)) {
+    std::cerr << "probe: in-process agent not reachable\n";
+    return;
+  }
+  std::vector<double> click_to_motion, click_to_status;
+  for (int i = 0; i < trials; ++i) {
+    clickgo::transport::VideoFrame frame;
+    client.waitForFrame(5.0, &frame);
+    sleepFor(0.1);
+    client.waitForFrame(5.0, &frame, frame.frame_id);
+    const auto px = pixelOf(desc, frame, {2.0, 0.0});
+    if (!px) {
+      break;
+    }
+    const std::uint64_t goal = 1000 + static_cast<std::uint64_t>(i);
+    const double sent = steadyNow();
+    client.sendGoal(goal, frame.frame_id, px->u, px->v);
+    if (client.waitForStatus(
+            [&](const clickgo::transport::NavStatus& s) {
+              return s.goal_id == goal && s.state == "navigating";
+            },
+            5.0)) {
+      click_to_status.push_back(steadyNow() - sent);
+    }
+    waitUntil([&] { return agent.snapshot().first_motion_after_goal_s > 0.0; }, 5.0);
+    const auto s = agent.snapshot();
+    if (s.first_motion_after_goal_s > 0.0) {
+      click_to_motion.push_back(s.first_motion_after_goal_s - s.last_goal_received_s);
+    }
+    sleepFor(0.5);
+    client.sendControl(clickgo::transport::CmdControl::Command::cancel);
+    waitUntil([&] { return agent.snapshot().true_v_mps == 0.0; }, 5.0);
+  }
+  std::vector<double> to_command_zero, to_base_stopped;
+  for (int i = 0; i < trials; ++i) {
+    const double v = (i % 2 == 0) ? -0.3 : 0.3;
+    client.startJoystick(v, 0.0, 20.0);
+    waitUntil([&] { return std::abs(agent.snapshot().true_v_mps) > 0.25; }, 5.0);
+    client.stopJoystick();
+    const double t0 = steadyNow();
+    waitUntil([&] { return agent.snapshot().commanded_v_mps == 0.0; }, 3.0);
+    to_command_zero.push_back(steadyNow() - t0);
+    waitUntil([&] { return std::abs(agent.snapshot().true_v_mps) < 1e-3; }, 5.0);
+    to_base_stopped.push_back(steadyNow() - t0);
+    sleepFor(0.3);
+  }
+  agent.stop();
+  auto& j = fig.j["in_process"];
+  j["trials"] = trials;
+  j["click_received_to_first_motion_command_ms_mean"] = 1000.0 * mean(click_to_motion);
+  j["click_received_to_first_motion_command_ms_max"] = 1000.0 * percentile(click_to_motion, 1.0);
+  j["click_sent_to_navigating_status_ms_mean"] = 1000.0 * mean(click_to_status);
+  j["stream_stopped_to_command_zero_ms_mean"] = 1000.0 * mean(to_command_zero);
+  j["stream_stopped_to_command_zero_ms_max"] = 1000.0 * percentile(to_command_zero, 1.0);
+  j["stream_stopped_to_base_stopped_ms_mean"] = 1000.0 * mean(to_base_stopped);
+  j["stream_stopped_to_base_stopped_ms_max"] = 1000.0 * percentile(to_base_stopped, 1.0);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string robot = "webot", world = "open_space", json_out;
+  double seconds = 20.0;
+  int trials = 5;
+  int domain = 200 + static_cast<int>(getpid() % 30);
+  CLI::App app{"clickgo-agent-probe: the agent's latency, CPU, memory and video figures"};
+  app.add_option("--robot", robot, "Robot file or preset name");
+  app.add_option("--world", world, "World file or name");
+  app.add_option("--seconds", seconds, "Measurement window of the process phase")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--trials", trials, "Trials of the latency phase")->check(CLI::Range(1, 100));
+  app.add_option("--domain", domain, "DDS domain")->check(CLI::Range(0, 232));
+  app.add_option("--json", json_out, "Write the figures as JSON");
+  CLI11_PARSE(app, argc, argv);
+  robot = clickgo::service::resolveResource(robot, "robots");
+  world = clickgo::service::resolveResource(world, "worlds");
+  Figures fig;
+  try {
+    phaseProcess(robot, world, seconds, domain, fig);
+    phaseInProcess(robot, world, trials, domain + 1, fig);
+  } catch (const std::exception& e) {
+    std::cerr << "probe: " << e.what() << '\n';
+    return 1;
+  }
+  std::cout << fig.j.dump(2) << '\n';
+  if (!json_out.empty()) {
+    std::ofstream(json_out) << fig.j.dump(2) << '\n';
+  }
+  return 0;
+}

@@ -3,6 +3,9 @@
 robot:
   name: sidecam
   footprint_m: [[0.30, 0.25], [-0.30, 0.25], [-0.30, -0.25], [0.30, -0.25]]
+  max_speed_mps: 0.5
+  max_turn_rate_dps: 60
+  max_accel_mps2: 0.4
 camera:
   calibration: sidecam_camera.yaml
   chain:
@@ -14,3 +17,7 @@ camera:
   joint_limits_deg: {pan: [-60, 60], tilt: [-70, 10]}
 projection:
   max_range_m: 5.0
+lidar:
+  pose: {x_m: 0.20, y_m: -0.05, z_m: 0.20, yaw_deg: 5}
+  range_max_m: 8.0
+  beams: 360

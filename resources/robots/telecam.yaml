@@ -4,6 +4,8 @@ robot:
   name: telecam
   footprint_m: [[0.25, -0.25], [0.25, 0.25], [-0.25, 0.25], [-0.25, -0.25]]  # written CW
   max_speed_mps: 0.3
+  max_turn_rate_dps: 45
+  max_accel_mps2: 0.3
 camera:
   calibration: telecam_camera.yaml
   chain:
@@ -16,3 +18,7 @@ camera:
   joint_limits_deg: {yaw: [-170, 170], pitch: [0, 80], roll: [-30, 30]}
 projection:
   max_range_m: 4.0
+lidar:
+  pose: {x_m: 0.0, y_m: 0.0, z_m: 0.35, yaw_deg: 180}
+  range_max_m: 10.0
+  beams: 1080

@@ -1,9 +1,7 @@
 # Webot-like telepresence robot (Wicron Webot, paper "Semi-automatic control of telepresence
 # robots"). The real Webot's dimensions are not published; these are plausible values.
-# Required keys: robot.name, robot.footprint_m, camera.calibration, camera.chain (each row:
-# theta_deg, d_m, a_m, alpha_deg; joint optional), camera.optical_axes. Everything else is
-# optional (defaults: speeds 0.4 m/s, 90 deg/s, 0.5 m/s^2; joints 0 deg; joint limits
-# [-180, 180]; max_range_m 6.0; lidar at (0, 0, 0.25), yaw 0, 6.0 m, 360 beams).
+# Every key below is required (SPEC §1: a file with a missing key is refused); only a chain
+# row's `joint` is optional (a row without it is fixed). See resources/robots/README.md.
 robot:
   name: webot
   footprint_m: [[0.22, 0.20], [-0.22, 0.20], [-0.22, -0.20], [0.22, -0.20]]  # base frame, CCW

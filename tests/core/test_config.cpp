@@ -181,10 +181,12 @@ const std::vector<BrokenCase> kBroken{
      "[min, max]"},
     {"default_outside_limits", false, "tilt: 20}", "tilt: 75}", "camera.joints_deg.tilt",
      "outside the joint limits"},
-    {"implicit_default_outside_limits", false,
-     "  joints_deg: {pan: 0, tilt: 20}\n  joint_limits_deg: {pan: [-90, 90], tilt: [-10, 60]}",
-     "  joint_limits_deg: {pan: [-90, 90], tilt: [5, 60]}", "camera.joints_deg.tilt",
-     "outside the joint limits"},
+    {"missing_joint_defaults", false, "  joints_deg: {pan: 0, tilt: 20}\n", "", "camera.joints_deg",
+     "missing"},
+    {"missing_one_joint_default", false, "{pan: 0, tilt: 20}", "{pan: 0}", "camera.joints_deg.tilt",
+     "missing"},
+    {"missing_one_joint_limit", false, ", tilt: [-10, 60]}", "}", "camera.joint_limits_deg.tilt",
+     "missing"},
     {"chain_empty", false, "  chain:\n", "  chain: []\n  old_chain:\n", "camera.chain",
      "at least one"},
     {"duplicate_joint", false, "joint: tilt", "joint: pan", "camera.chain[2].joint", "twice"},
@@ -295,34 +297,69 @@ TEST(Config, GoodFileReadsIntoTypedStructs) {
   EXPECT_EQ(cfg.lidar.beams, 360);
 }
 
-TEST(Config, OptionalKeysTakeDefaultsAndClockwiseFootprintIsFixed) {
-  const std::string minimal = R"(robot:
-  name: mini
-  footprint_m: [[0.2, -0.2], [0.2, 0.2], [-0.2, 0.2], [-0.2, -0.2]]
-camera:
-  calibration: cam.yaml
-  chain:
-    - {joint: tilt, theta_deg: -90, d_m: 1.0, a_m: 0.0, alpha_deg: -90}
-  optical_axes: [x, y, z]
-)";
+TEST(Config, EveryKeyOfTheSpecShapeIsRequired) {
+  // SPEC §1: a file with a missing key is refused. Remove each key in turn.
+  const std::vector<std::pair<std::string, std::string>> keys{
+      {"  max_speed_mps: 0.4\n", "robot.max_speed_mps"},
+      {"  max_turn_rate_dps: 90\n", "robot.max_turn_rate_dps"},
+      {"  max_accel_mps2: 0.5\n", "robot.max_accel_mps2"},
+      {"  joint_limits_deg: {pan: [-90, 90], tilt: [-10, 60]}\n", "camera.joint_limits_deg"},
+      {"projection:\n  max_range_m: 6.0\n", "projection"},
+      {"  max_range_m: 6.0\n", "projection.max_range_m"},
+      {"  pose: {x_m: 0.15, y_m: 0.0, z_m: 0.25, yaw_deg: 0}\n", "lidar.pose"},
+      {"x_m: 0.15, ", "lidar.pose.x_m"},
+      {", yaw_deg: 0", "lidar.pose.yaw_deg"},
+      {"  range_max_m: 6.0\n", "lidar.range_max_m"},
+      {"  beams: 360\n", "lidar.beams"},
+      {"theta_deg: 0, d_m: 0.90", "camera.chain[0].theta_deg"},
+      {"a_m: 0.04, ", "camera.chain[2].a_m"},
+      {", alpha_deg: -90", "camera.chain[1].alpha_deg"},
+  };
+  for (const auto& [text, key] : keys) {
+    TempDir dir;
+    std::string robot_text = replaced(kRobot, text, "");
+    if (key == "projection.max_range_m") {
+      robot_text = replaced(robot_text, "projection:\n", "projection:\n  other: 1\n");
+    }
+    const std::string robot = dir.write("robot.yaml", robot_text);
+    dir.write("cam.yaml", kCamera);
+    try {
+      (void)core::loadRobotConfig(robot);
+      ADD_FAILURE() << key << ": accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.key(), key) << e.what();
+      EXPECT_NE(std::string(e.what()).find("missing"), std::string::npos) << e.what();
+    }
+  }
   TempDir dir;
-  const std::string robot = dir.write("robot.yaml", minimal);
+  dir.write("cam.yaml", replaced(kCamera, "camera_name: testcam\n", ""));
+  try {
+    (void)core::loadRobotConfig(dir.write("robot.yaml", kRobot));
+    ADD_FAILURE() << "camera_name: accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "camera_name") << e.what();
+  }
+}
+
+TEST(Config, FixedRowsExtraKeysAndClockwiseFootprint) {
+  // A row without `joint` is fixed; unknown keys are ignored; a clockwise footprint is
+  // stored counter-clockwise.
+  std::string text =
+      replaced(kRobot, "[[0.25, 0.22], [-0.25, 0.22], [-0.25, -0.22], [0.25, -0.22]]",
+               "[[0.25, -0.22], [-0.25, -0.22], [-0.25, 0.22], [0.25, 0.22]]");
+  text = replaced(text, "  name: testbot\n", "  name: testbot\n  model: webot-2\n");
+  text += "extension_section: {anything: 1}\n";
+  TempDir dir;
+  const std::string robot = dir.write("robot.yaml", text);
   dir.write("cam.yaml", kCamera);
   const core::RobotConfig cfg = core::loadRobotConfig(robot);
-  EXPECT_DOUBLE_EQ(cfg.max_speed_mps, 0.4);
-  EXPECT_DOUBLE_EQ(cfg.max_turn_rate_dps, 90.0);
-  EXPECT_DOUBLE_EQ(cfg.max_accel_mps2, 0.5);
-  EXPECT_DOUBLE_EQ(cfg.max_range_m, 6.0);
-  EXPECT_EQ(cfg.lidar.beams, 360);
-  EXPECT_DOUBLE_EQ(cfg.joints_deg.at("tilt"), 0.0);
-  EXPECT_DOUBLE_EQ(cfg.joint_limits_deg.at("tilt").first, -180.0);
-  // Written clockwise, stored counter-clockwise (positive area).
+  EXPECT_FALSE(cfg.chain[0].joint.has_value());
   double area = 0.0;
   for (size_t i = 0, j = cfg.footprint_m.size() - 1; i < cfg.footprint_m.size(); j = i++) {
     area += cfg.footprint_m[j].x() * cfg.footprint_m[i].y() -
             cfg.footprint_m[i].x() * cfg.footprint_m[j].y();
   }
-  EXPECT_GT(area, 0.0);
+  EXPECT_NEAR(area, 2.0 * 0.5 * 0.44, 1e-12);
 }
 
 TEST(Config, CalibrationPathMayBeAbsolute) {

@@ -36,16 +36,6 @@ double positive(const Field& f) {
   return v;
 }
 
-double optionalPositive(const Field& parent, const std::string& name, double fallback) {
-  const Field f = parent.optional(name);
-  return f.present() ? positive(f) : fallback;
-}
-
-double optionalNumber(const Field& parent, const std::string& name, double fallback) {
-  const Field f = parent.optional(name);
-  return f.present() ? f.asDouble() : fallback;
-}
-
 /// {rows, cols, data}: checks rows*cols == data size and the expected shape.
 std::vector<double> readMatrix(const Field& f, int rows, int cols, bool allow_transposed) {
   f.expectMap();
@@ -204,8 +194,7 @@ CameraIntrinsics loadCameraInfo(const std::string& path) {
   if (k.height_px <= 0) {
     height.fail("must be > 0, got " + std::to_string(k.height_px));
   }
-  const Field name = root.optional("camera_name");
-  k.camera_name = name.present() ? name.asString() : std::string("camera");
+  k.camera_name = root.required("camera_name").asString();
 
   const Field cm = root.required("camera_matrix");
   const std::vector<double> m = readMatrix(cm, 3, 3, false);
@@ -258,9 +247,9 @@ RobotConfig loadRobotConfig(const std::string& path) {
     robot.required("name").fail("must not be empty");
   }
   cfg.footprint_m = readFootprint(robot.required("footprint_m"));
-  cfg.max_speed_mps = optionalPositive(robot, "max_speed_mps", cfg.max_speed_mps);
-  cfg.max_turn_rate_dps = optionalPositive(robot, "max_turn_rate_dps", cfg.max_turn_rate_dps);
-  cfg.max_accel_mps2 = optionalPositive(robot, "max_accel_mps2", cfg.max_accel_mps2);
+  cfg.max_speed_mps = positive(robot.required("max_speed_mps"));
+  cfg.max_turn_rate_dps = positive(robot.required("max_turn_rate_dps"));
+  cfg.max_accel_mps2 = positive(robot.required("max_accel_mps2"));
 
   const Field camera = root.required("camera");
   camera.expectMap();
@@ -283,72 +272,57 @@ RobotConfig loadRobotConfig(const std::string& path) {
   cfg.optical_axes = readOpticalAxes(camera.required("optical_axes"));
   const std::vector<std::string> joints = KinematicChain(cfg.chain).jointNames();
 
-  // Limits first (defaults +-180 deg), then the default joint values within them.
-  for (const auto& j : joints) {
-    cfg.joint_limits_deg[j] = {-180.0, 180.0};
-    cfg.joints_deg[j] = 0.0;
-  }
-  const Field limits = camera.optional("joint_limits_deg");
-  if (limits.present()) {
-    for (const auto& name : limits.mapKeys()) {
-      const Field lim = limits.required(name);
-      checkJointName(lim, name, joints);
-      lim.expectSequence();
-      if (lim.size() != 2) {
-        lim.fail("must be [min, max], got " + std::to_string(lim.size()) + " values");
-      }
-      const double lo = lim.at(0).asDouble();
-      const double hi = lim.at(1).asDouble();
-      if (!(lo <= hi)) {
-        lim.fail("min " + num(lo) + " is greater than max " + num(hi));
-      }
-      cfg.joint_limits_deg[name] = {lo, hi};
-    }
-  }
-  const Field defaults = camera.optional("joints_deg");
-  std::set<std::string> given;
-  if (defaults.present()) {
-    for (const auto& name : defaults.mapKeys()) {
-      const Field v = defaults.required(name);
-      checkJointName(v, name, joints);
-      cfg.joints_deg[name] = v.asDouble();
-      given.insert(name);
-    }
+  // Limits first, then the default joint values within them. Every chain joint needs both;
+  // a name that is not a chain joint is refused.
+  const Field limits = camera.required("joint_limits_deg");
+  for (const auto& name : limits.mapKeys()) {
+    checkJointName(limits.required(name), name, joints);
   }
   for (const auto& j : joints) {
+    const Field lim = limits.required(j);
+    lim.expectSequence();
+    if (lim.size() != 2) {
+      lim.fail("must be [min, max], got " + std::to_string(lim.size()) + " values");
+    }
+    const double lo = lim.at(0).asDouble();
+    const double hi = lim.at(1).asDouble();
+    if (!(lo <= hi)) {
+      lim.fail("min " + num(lo) + " is greater than max " + num(hi));
+    }
+    cfg.joint_limits_deg[j] = {lo, hi};
+  }
+  const Field defaults = camera.required("joints_deg");
+  for (const auto& name : defaults.mapKeys()) {
+    checkJointName(defaults.required(name), name, joints);
+  }
+  for (const auto& j : joints) {
+    const Field v = defaults.required(j);
+    const double q = v.asDouble();
     const auto [lo, hi] = cfg.joint_limits_deg[j];
-    const double q = cfg.joints_deg[j];
     if (q < lo || q > hi) {
-      const Field f = given.count(j) ? defaults.required(j) : camera.optional("joints_deg");
-      Field(f.file(), given.count(j) ? f.key() : f.key() + "." + j, f.node())
-          .fail("default " + num(q) + " deg is outside the joint limits [" + num(lo) + ", " +
-                num(hi) + "]");
+      v.fail("default " + num(q) + " deg is outside the joint limits [" + num(lo) + ", " + num(hi) +
+             "]");
     }
+    cfg.joints_deg[j] = q;
   }
 
-  const Field projection = root.optional("projection");
-  if (projection.present()) {
-    cfg.max_range_m = optionalPositive(projection, "max_range_m", cfg.max_range_m);
-  }
+  const Field projection = root.required("projection");
+  projection.expectMap();
+  cfg.max_range_m = positive(projection.required("max_range_m"));
 
-  const Field lidar = root.optional("lidar");
-  if (lidar.present()) {
-    lidar.expectMap();
-    const Field pose = lidar.optional("pose");
-    if (pose.present()) {
-      cfg.lidar.x_m = optionalNumber(pose, "x_m", cfg.lidar.x_m);
-      cfg.lidar.y_m = optionalNumber(pose, "y_m", cfg.lidar.y_m);
-      cfg.lidar.z_m = optionalNumber(pose, "z_m", cfg.lidar.z_m);
-      cfg.lidar.yaw_deg = optionalNumber(pose, "yaw_deg", cfg.lidar.yaw_deg);
-    }
-    cfg.lidar.range_max_m = optionalPositive(lidar, "range_max_m", cfg.lidar.range_max_m);
-    const Field beams = lidar.optional("beams");
-    if (beams.present()) {
-      cfg.lidar.beams = beams.asInt();
-      if (cfg.lidar.beams <= 0) {
-        beams.fail("must be > 0, got " + std::to_string(cfg.lidar.beams));
-      }
-    }
+  const Field lidar = root.required("lidar");
+  lidar.expectMap();
+  const Field pose = lidar.required("pose");
+  pose.expectMap();
+  cfg.lidar.x_m = pose.required("x_m").asDouble();
+  cfg.lidar.y_m = pose.required("y_m").asDouble();
+  cfg.lidar.z_m = pose.required("z_m").asDouble();
+  cfg.lidar.yaw_deg = pose.required("yaw_deg").asDouble();
+  cfg.lidar.range_max_m = positive(lidar.required("range_max_m"));
+  const Field beams = lidar.required("beams");
+  cfg.lidar.beams = beams.asInt();
+  if (cfg.lidar.beams <= 0) {
+    beams.fail("must be > 0, got " + std::to_string(cfg.lidar.beams));
   }
   return cfg;
 }

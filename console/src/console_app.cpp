@@ -90,9 +90,11 @@ int runConsole(int argc, char** argv) {
       return 2;
     }
     log_stream = std::make_unique<QTextStream>(log.get());
-    QObject::connect(
-        &vm, &ConsoleViewModel::framePaintedLatency, &vm,
-        [&](std::uint64_t id, double latency_s) { *log_stream << id << ' ' << latency_s << '\n'; });
+    QObject::connect(&vm, &ConsoleViewModel::framePaintedLatency, &vm,
+                     [&](std::uint64_t id, double latency_s) {
+                       *log_stream << id << ' ' << latency_s << '\n';
+                       log_stream->flush();
+                     });
   }
 
   MainWindow window(&vm);

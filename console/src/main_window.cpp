@@ -320,8 +320,8 @@ void MainWindow::rebuildPicker() {
 void MainWindow::refresh() {
   const bool click = model_->mode() == Mode::click;
   mode_button_->setChecked(!click);
-  mode_button_->setText(click ? tr("Mode: 🖱 CLICK TO GO\n(Tab: switch to joystick)")
-                              : tr("Mode: 🕹 JOYSTICK\n(Tab: switch to click to go)"));
+  mode_button_->setText(click ? tr("Mode: CLICK TO GO\n(Tab: switch to joystick)")
+                              : tr("Mode: JOYSTICK\n(Tab: switch to click to go)"));
   link_label_->setText(linkText());
   video_label_->setText(videoText());
   nav_label_->setText(navText());

@@ -37,6 +37,29 @@ void appendProjected(const core::Projector& p, const core::Polygon2D& poly, bool
   out->insert(out->end(), pieces.begin(), pieces.end());
 }
 
+/// The planned path up to its vertex nearest to the goal, then the goal: the navigator's
+/// path may run on past the goal (a PTG trajectory to its free distance).
+std::vector<core::Pose2D> pathToGoal(const std::vector<core::Pose2D>& poses,
+                                     const core::Pose2D& goal) {
+  if (poses.empty()) {
+    return {};
+  }
+  std::size_t nearest = 0;
+  double best = 1e18;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const double d = std::hypot(poses[i].x_m - goal.x_m, poses[i].y_m - goal.y_m);
+    if (d < best) {
+      best = d;
+      nearest = i;
+    }
+  }
+  std::vector<core::Pose2D> out(poses.begin(), poses.begin() + static_cast<long>(nearest) + 1);
+  if (best > 1e-3) {
+    out.push_back(goal);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::optional<core::Projector> ConsoleViewModel::shownProjector() const {
@@ -118,9 +141,10 @@ VideoOverlays ConsoleViewModel::videoOverlays() const {
   }
 
   // Planned path as a ribbon on the floor.
-  if (path_.poses.size() >= 2 && goalActive()) {
+  const auto path = pathToGoal(path_.poses, nav_.goal);
+  if (path.size() >= 2 && goalActive()) {
     core::Polygon2D centre;
-    for (const auto& pose : path_.poses) {
+    for (const auto& pose : path) {
       centre.push_back(core::transformPoint(frame_T_odom, {pose.x_m, pose.y_m}));
     }
     core::Polygon2D left;
@@ -202,7 +226,7 @@ MapContent ConsoleViewModel::mapContent() const {
     }
   }
   if (goalActive() && have_pose) {
-    for (const auto& p : path_.poses) {
+    for (const auto& p : pathToGoal(path_.poses, nav_.goal)) {
       m.path_m.push_back(core::transformPoint(base_T_odom, {p.x_m, p.y_m}));
     }
     m.goal = core::compose(base_T_odom, nav_.goal);

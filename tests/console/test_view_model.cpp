@@ -194,3 +194,23 @@ TEST(ViewModel, OverlaysOfGoalPathAndLidar) {
   EXPECT_EQ(m.path_m.size(), path.poses.size());
   EXPECT_FALSE(m.lidar_m.empty());
 }
+
+TEST(ViewModel, PathIsDrawnOnlyUpToTheGoal) {
+  Rig r;
+  transport::NavStatus ns;
+  ns.state = "navigating";
+  ns.goal = {2.0, 0.0, 0.0};
+  r.vm.onNavStatus(ns);
+  transport::Path path;  // a trajectory running on to 4 m, then the goal appended
+  for (int i = 0; i <= 16; ++i) {
+    path.poses.push_back({0.25 * i, 0.0, 0.0});
+  }
+  path.poses.push_back(ns.goal);
+  r.vm.onPath(path);
+  const auto m = r.vm.mapContent();
+  ASSERT_FALSE(m.path_m.empty());
+  for (const auto& p : m.path_m) {
+    EXPECT_LE(p.x(), 2.0 + 1e-9);
+  }
+  EXPECT_NEAR(m.path_m.back().x(), 2.0, 1e-9);
+}

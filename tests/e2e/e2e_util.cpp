@@ -15,8 +15,7 @@
 namespace clickgo::e2e {
 
 double nowS() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 std::string run(const std::string& command, int* rc) {
@@ -43,7 +42,9 @@ std::string run(const std::string& command, int* rc) {
   return out;
 }
 
-bool fileExecutable(const std::string& path) { return ::access(path.c_str(), X_OK) == 0; }
+bool fileExecutable(const std::string& path) {
+  return ::access(path.c_str(), X_OK) == 0;
+}
 
 Child::Child(const std::vector<std::string>& argv, const std::string& stdout_path,
              const std::string& stderr_path, const std::map<std::string, std::string>& env) {
@@ -150,9 +151,8 @@ std::vector<LogEvent> JsonLogFollower::events() const {
   return events_;
 }
 
-std::optional<LogEvent> JsonLogFollower::waitFor(const std::string& event,
-                                                 const std::string& state, double after_s,
-                                                 double timeout_s) const {
+std::optional<LogEvent> JsonLogFollower::waitFor(const std::string& event, const std::string& state,
+                                                 double after_s, double timeout_s) const {
   const double end = nowS() + timeout_s;
   do {
     {

@@ -44,7 +44,9 @@ std::string worldName() {
   return env != nullptr ? env : "open_space";
 }
 
-void sleepS(double s) { ::usleep(static_cast<useconds_t>(s * 1e6)); }
+void sleepS(double s) {
+  ::usleep(static_cast<useconds_t>(s * 1e6));
+}
 
 bool screenshot(const std::string& name) {
   int rc = 0;
@@ -113,7 +115,8 @@ std::optional<ScreenMap> locateMark(const std::string& png,
   double u0 = 1e9, u1 = -1e9, v0 = 1e9, v1 = -1e9;
   for (const auto& piece : mark_px) {
     for (const auto& p : piece) {
-      u0 = std::min(u0, p.u), u1 = std::max(u1, p.u), v0 = std::min(v0, p.v), v1 = std::max(v1, p.v);
+      u0 = std::min(u0, p.u), u1 = std::max(u1, p.u), v0 = std::min(v0, p.v),
+      v1 = std::max(v1, p.v);
     }
   }
   const double x0 = stats.at<int>(best, cv::CC_STAT_LEFT);
@@ -193,6 +196,12 @@ TEST(ConsoleEndToEnd, ClickOnTheMarkArrivesKeysDriveKillStops) {
   ASSERT_TRUE(map) << why;
   const int sx = static_cast<int>(std::floor(map->ox + map->scale * (centre_px.pixel.u + 0.5)));
   const int sy = static_cast<int>(std::floor(map->oy + map->scale * (centre_px.pixel.v + 0.5)));
+
+  // A refused point first: the wall above the floor, for the screenshot.
+  run("xdotool mousemove " + std::to_string(sx) + " " +
+      std::to_string(static_cast<int>(map->oy + map->scale * 30.0)));
+  sleepS(0.8);
+  screenshot("console_e2e_refused.png");
 
   // 1. Hover, click, arrive.
   run("xdotool mousemove " + std::to_string(sx) + " " + std::to_string(sy));

@@ -16,16 +16,19 @@ trap 'rm -rf "$work"' EXIT
 awk -v n="$n" 'BEGIN { srand(12345); for (i = 0; i < n; i++) printf "%.3f %.3f\n", rand() * 1280, rand() * 720 }' \
   > "$work/pixels.txt"
 best=""
+best_cpu=""
+TIMEFORMAT='%R %U %S'
 for run in 1 2 3; do
-  start=$(date +%s.%N)
-  "$bin" --robot "$robot" --batch < "$work/pixels.txt" > "$work/floor.txt"
-  end=$(date +%s.%N)
-  secs=$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.6f", b - a }')
-  echo "run $run: $n pixels in $secs s"
+  # bash's `time` keyword: wall, user and system seconds of the whole process.
+  t=$( { time "$bin" --robot "$robot" --batch < "$work/pixels.txt" > "$work/floor.txt"; } 2>&1 )
+  read -r secs user sys <<< "$t"
+  cpu=$(awk -v u="$user" -v s="$sys" 'BEGIN { printf "%.3f", u + s }')
+  echo "run $run: $n pixels in $secs s wall, $cpu s CPU"
   if [[ -z "$best" ]] || awk -v a="$secs" -v b="$best" 'BEGIN { exit !(a < b) }'; then best="$secs"; fi
+  if [[ -z "$best_cpu" ]] || awk -v a="$cpu" -v b="$best_cpu" 'BEGIN { exit !(a < b) }'; then best_cpu="$cpu"; fi
 done
 lines=$(wc -l < "$work/floor.txt")
 refused=$(grep -c '^nan nan$' "$work/floor.txt" || true)
 [[ "$lines" -eq "$n" ]] || { echo "expected $n output lines, got $lines" >&2; exit 1; }
-awk -v n="$n" -v s="$best" -v r="$refused" \
-  'BEGIN { printf "clickgo-project --batch: %d pixels (%d refused) in %.3f s (best of 3): %.0f pixels/s\n", n, r, s, n / s }'
+awk -v n="$n" -v s="$best" -v c="$best_cpu" -v r="$refused" \
+  'BEGIN { printf "clickgo-project --batch: %d pixels (%d refused), best of 3: %.3f s wall = %.0f pixels/s (CPU %.3f s = %.0f pixels/s)\n", n, r, s, n / s, c, n / (c > 0 ? c : 1e-9) }'

@@ -70,6 +70,10 @@ struct Controller::Impl {
   double goal_start_s = 0.0;
   double stale_since_s = -1.0;
   bool detour_active = false;
+  int detours = 0;  // since the last progress
+  double travelled_m = 0.0;
+  double start_distance_m = 0.0;
+  core::Pose2D last_pose;
   core::Pose2D detour_from;
   double detour_start_s = 0.0;
   double detour_end_s = -1e9;
@@ -124,7 +128,6 @@ struct Controller::Impl {
   void endDetour(double now) {
     detour_active = false;
     detour_end_s = now;
-    best_distance_time_s = std::max(best_distance_time_s, now - 2.0);
     navigator->navigateTo(status.goal_odom);
   }
 
@@ -190,6 +193,10 @@ struct Controller::Impl {
     best_distance_time_s = goal_start_s;
     detour_active = false;
     detour_end_s = -1e9;
+    detours = 0;
+    travelled_m = 0.0;
+    start_distance_m = best_distance_m;
+    last_pose = localizer.pose();
     status.distance_left_m = best_distance_m;
     stale_since_s = -1.0;
     setState(NavState::navigating, "");
@@ -253,6 +260,16 @@ struct Controller::Impl {
     if (dist < best_distance_m - tune.stuck_progress_m) {
       best_distance_m = dist;
       best_distance_time_s = now;
+      detours = 0;
+    }
+    travelled_m += std::hypot(pose.x_m - last_pose.x_m, pose.y_m - last_pose.y_m);
+    last_pose = pose;
+    // No circling: a way much longer than the straight line means there is none.
+    const double budget_m = 2.0 * start_distance_m + 3.0;
+    if (travelled_m > budget_m) {
+      finish(NavState::failed, "blocked: no way to the goal found within " +
+                                   std::to_string(static_cast<int>(budget_m)) + " m of travel");
+      return {};
     }
     if (phase == Phase::reactive && now - best_distance_time_s > tune.stuck_timeout_s) {
       finish(NavState::failed, "stuck: no progress toward the goal for " +
@@ -288,7 +305,8 @@ struct Controller::Impl {
       const double moved = std::hypot(pose.x_m - detour_from.x_m, pose.y_m - detour_from.y_m);
       if (moved > 0.6 || now - detour_start_s > 5.0)
         endDetour(now);
-    } else if (now - best_distance_time_s > 2.5 && now - detour_end_s > 2.0) {
+    } else if (now - best_distance_time_s > 2.5 && now - detour_end_s > 2.0 && detours < 3) {
+      ++detours;
       startDetour(now, pose, obstacles);
     }
     if (!navigator->active())

@@ -1,0 +1,13 @@
+# Navigation tests: real MRPT (ICP, reactive navigator), real simulator.
+add_executable(test_nav
+  nav_fixture.cpp
+  test_pose_history.cpp
+  test_localizer.cpp
+  test_goal_pipeline.cpp
+  test_navigation.cpp)
+target_compile_definitions(test_nav PRIVATE
+  CLICKGO_TEST_RESOURCES="${CLICKGO_RESOURCE_DIR}"
+  CLICKGO_NAV_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(test_nav PRIVATE clickgo_bench_lib clickgo::nav clickgo::sim
+  GTest::gtest_main clickgo_warnings)
+gtest_discover_tests(test_nav DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -206,14 +206,30 @@ TEST(Drive, MoversGoBackAndForthAndCanHitAStandingRobot) {
   EXPECT_TRUE(m.positionAt(6.0).isApprox(Eigen::Vector2d(2.0, 1.0)));   // the far end
   EXPECT_TRUE(m.positionAt(8.0).isApprox(Eigen::Vector2d(2.0, 0.0)));   // on its way back
   EXPECT_TRUE(m.positionAt(12.0).isApprox(Eigen::Vector2d(0.0, 0.0)));  // home again
-  World w = emptyWorld(30.0);
+}
+
+TEST(Drive, MoversWaitForTheRobotButTheRobotCanHitThem) {
+  World w = emptyWorld(5.0);
   Mover person;
   person.speed_mps = 0.8;
-  person.path_m = {{4.0, 0.0}, {-4.0, 0.0}};  // walks straight through the robot
+  person.path_m = {{4.0, 0.0}, {-4.0, 0.0}};  // walks straight at the robot
   w.movers.push_back(person);
   Simulator sim(w, webot(), {});
   sim.step(3.0);
+  EXPECT_TRUE(sim.moverPositions()[0].isApprox(Eigen::Vector2d(4.0 - 0.8 * 3.0, 0.0)));
+  sim.step(5.0);
+  EXPECT_FALSE(sim.collided());  // the person stopped in front of the robot
+  const double front = webot().footprint_m[0].x();
+  const double waiting_x = sim.moverPositions()[0].x();
+  EXPECT_NEAR(waiting_x, front + person.radius_m + 0.05, 0.01);
+  sim.takeScan();
+  sim.step(0.1);
+  EXPECT_NEAR(beamAt(*sim.takeScan(), 0.0), waiting_x - 0.25 - webot().lidar.x_m, 1e-3);
+  sim.commandVelocity(-0.2, 0.0);  // the robot backs off: the person walks on
+  sim.step(2.0);
+  EXPECT_LT(sim.moverPositions()[0].x(), waiting_x - 0.2);
   EXPECT_FALSE(sim.collided());
+  sim.commandVelocity(0.4, 0.0);  // the robot drives into the person: a collision
   sim.step(3.0);
   EXPECT_TRUE(sim.collided());
 }

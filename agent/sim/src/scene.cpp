@@ -140,21 +140,36 @@ Solid solidOf(const Mover& m, const Eigen::Vector2d& position_m) {
   return s;
 }
 
-Scene sceneAt(const World& world, const std::vector<Solid>& statics, double t_s) {
+Scene sceneWith(const World& world, const std::vector<Solid>& statics,
+                const std::vector<Eigen::Vector2d>& mover_positions_m) {
   Scene scene;
   scene.bounds_m = world.bounds_m;
   scene.solids = statics;
-  for (const Mover& m : world.movers) {
-    scene.solids.push_back(solidOf(m, m.positionAt(t_s)));
+  for (std::size_t i = 0; i < world.movers.size(); ++i) {
+    scene.solids.push_back(solidOf(world.movers[i], i < mover_positions_m.size()
+                                                        ? mover_positions_m[i]
+                                                        : world.movers[i].positionAt(0.0)));
   }
   return scene;
 }
 
-void moveMovers(const World& world, double t_s, Scene& scene) {
-  const std::size_t first = scene.solids.size() - world.movers.size();
-  for (std::size_t i = 0; i < world.movers.size(); ++i) {
-    scene.solids[first + i].center_m = world.movers[i].positionAt(t_s);
+void placeMovers(const std::vector<Eigen::Vector2d>& mover_positions_m, Scene& scene) {
+  const std::size_t first = scene.solids.size() - mover_positions_m.size();
+  for (std::size_t i = 0; i < mover_positions_m.size(); ++i) {
+    scene.solids[first + i].center_m = mover_positions_m[i];
   }
+}
+
+bool circleTouchesPolygon(const Eigen::Vector2d& c, double r, const core::Polygon2D& poly) {
+  if (insidePolygon(poly, c)) {
+    return true;
+  }
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    if (pointSegmentDistance(c, poly[i], poly[(i + 1) % poly.size()]) < r) {
+      return true;
+    }
+  }
+  return false;
 }
 
 double castRay(const Scene& scene, const Eigen::Vector2d& o, const Eigen::Vector2d& d,
@@ -221,13 +236,8 @@ bool polygonCollides(const Scene& scene, const core::Polygon2D& poly) {
       continue;
     }
     if (s.kind == Solid::Kind::cylinder) {
-      if (insidePolygon(poly, s.center_m)) {
+      if (circleTouchesPolygon(s.center_m, s.radius_m, poly)) {
         return true;
-      }
-      for (std::size_t i = 0; i < n; ++i) {
-        if (pointSegmentDistance(s.center_m, poly[i], poly[(i + 1) % n]) < s.radius_m) {
-          return true;
-        }
       }
       continue;
     }

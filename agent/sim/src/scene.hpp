@@ -33,10 +33,13 @@ struct Scene {
   std::vector<Solid> solids;
 };
 
-/// @brief Static solids plus the movers at time t_s (movers last, in world order).
-Scene sceneAt(const World& world, const std::vector<Solid>& statics, double t_s);
-/// @brief Moves the mover solids of a scene made by sceneAt to their positions at t_s.
-void moveMovers(const World& world, double t_s, Scene& scene);
+/// @brief Static solids plus the movers at the given positions (movers last, world order).
+Scene sceneWith(const World& world, const std::vector<Solid>& statics,
+                const std::vector<Eigen::Vector2d>& mover_positions_m);
+/// @brief Moves the mover solids of a scene made by sceneWith.
+void placeMovers(const std::vector<Eigen::Vector2d>& mover_positions_m, Scene& scene);
+/// @brief True when a circle touches the polygon (edges or inside).
+bool circleTouchesPolygon(const Eigen::Vector2d& c, double r, const core::Polygon2D& poly);
 
 /// @brief Distance along a unit 2-D ray from `origin` to the first solid at least
 /// `min_height_m` tall or to the bounds (outside is solid); 0 when origin is outside.

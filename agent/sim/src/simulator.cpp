@@ -41,7 +41,11 @@ struct FrameSnapshot {
   core::Pose2D true_pose;
   core::JointValues configured_joints;
   core::JointValues true_joints;
+  std::vector<Eigen::Vector2d> movers_m;
 };
+
+/// A mover waits while its next step would come closer than this to the robot.
+constexpr double kMoverClearance_m = 0.05;
 
 }  // namespace
 
@@ -60,7 +64,9 @@ struct Simulator::Impl {
   mutable std::mutex mutex;  // guards everything below
   agent::ManualClock clock;
   std::mt19937_64 lidar_rng;
-  detail::Scene scene;  ///< statics + movers, movers moved to the current physics time
+  detail::Scene scene;                       ///< statics + movers at their current positions
+  std::vector<double> mover_walked_m;        ///< distance walked by each mover
+  std::vector<Eigen::Vector2d> mover_pos_m;  ///< current position of each mover
   core::Pose2D true_pose;
   core::Pose2D odom_pose;  ///< odometry frame = the start pose (starts at 0, 0, 0)
   double v_mps = 0.0, w_radps = 0.0;
@@ -103,15 +109,15 @@ struct Simulator::Impl {
     return *renderer;
   }
 
-  cv::Mat render(const core::Pose2D& pose, const core::JointValues& true_joints, double t_s) const {
+  cv::Mat render(const core::Pose2D& pose, const core::JointValues& true_joints,
+                 const std::vector<Eigen::Vector2d>& movers_m) const {
     cv::Mat img;
-    camera().render(detail::sceneAt(world, statics, t_s), world.floor_marks,
+    camera().render(detail::sceneWith(world, statics, movers_m), world.floor_marks,
                     worldToOptical(pose, true_joints), img);
     return img;
   }
 
   void sampleScan(double t_s) {
-    detail::moveMovers(world, t_s, scene);
     pending_scan =
         detail::castScan(scene, true_pose, configured.lidar, noise.lidar_sigma_m, lidar_rng, t_s);
   }
@@ -123,16 +129,35 @@ struct Simulator::Impl {
     f.true_pose = true_pose;
     f.configured_joints = joints_deg;
     f.true_joints = trueJointsLocked();
+    f.movers_m = mover_pos_m;
     pending_frame = f;
   }
 
-  /// One physics sub-step of h seconds ending at t_end.
-  void physics(double h, double t_end) {
+  /// Movers walk on unless their next step would touch the robot.
+  void walkMovers(double h) {
+    if (world.movers.empty()) {
+      return;
+    }
+    const core::Polygon2D robot = placed(configured.footprint_m, true_pose);
+    for (std::size_t i = 0; i < world.movers.size(); ++i) {
+      const Mover& m = world.movers[i];
+      const double next_s = mover_walked_m[i] + m.speed_mps * h;
+      const Eigen::Vector2d next = m.positionAtDistance(next_s);
+      if (!detail::circleTouchesPolygon(next, m.radius_m + kMoverClearance_m, robot)) {
+        mover_walked_m[i] = next_s;
+        mover_pos_m[i] = next;
+      }
+    }
+    detail::placeMovers(mover_pos_m, scene);
+  }
+
+  /// One physics sub-step of h seconds.
+  void physics(double h) {
+    walkMovers(h);
     v_mps = detail::rampToward(v_mps, cmd_v_mps, limits.max_speed_mps, limits.max_accel_mps2, h);
     w_radps = detail::rampToward(w_radps, cmd_w_radps, limits.max_turn_rate_radps,
                                  limits.max_ang_accel_radps2, h);
     const core::Pose2D next = detail::integrateArc(true_pose, v_mps, w_radps, h);
-    detail::moveMovers(world, t_end, scene);
     if (v_mps != 0.0 || w_radps != 0.0 || !world.movers.empty()) {
       const bool hit_now = detail::polygonCollides(scene, placed(configured.footprint_m, next));
       if (hit_now) {
@@ -187,7 +212,11 @@ Simulator::Simulator(World world, core::RobotConfig configured, SimOptions optio
     s.statics.push_back(detail::solidOf(o));
   }
   s.true_pose = s.world.start;
-  s.scene = detail::sceneAt(s.world, s.statics, 0.0);
+  s.mover_walked_m.assign(s.world.movers.size(), 0.0);
+  for (const Mover& m : s.world.movers) {
+    s.mover_pos_m.push_back(m.positionAtDistance(0.0));
+  }
+  s.scene = detail::sceneWith(s.world, s.statics, s.mover_pos_m);
   if (detail::polygonCollides(s.scene, placed(s.configured.footprint_m, s.true_pose))) {
     throw core::ConfigError(s.world.file, "start",
                             "the robot's footprint at the start collides with the world");
@@ -224,7 +253,7 @@ void Simulator::step(double dt_s) {
     if (t_next <= t) {
       t_next = std::min(t_end, t + 1e-9);
     }
-    s.physics(t_next - t, t_next);
+    s.physics(t_next - t);
     t = t_next;
     s.clock.set(t);
     if (t >= t_scan - 1e-12) {
@@ -301,7 +330,7 @@ std::optional<agent::CameraFrame> Simulator::takeFrame() {
   frame.stamp_s = snap->stamp_s;
   frame.joints_deg = snap->configured_joints;
   if (impl_->options.render_camera) {
-    frame.bgr = impl_->render(snap->true_pose, snap->true_joints, snap->stamp_s);
+    frame.bgr = impl_->render(snap->true_pose, snap->true_joints, snap->movers_m);
   }
   return frame;
 }
@@ -359,14 +388,19 @@ std::optional<core::Pixel> Simulator::truePixelOf(const Eigen::Vector2d& world_p
 cv::Mat Simulator::renderNow() const {
   core::Pose2D pose;
   core::JointValues joints;
-  double t = 0.0;
+  std::vector<Eigen::Vector2d> movers;
   {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     pose = impl_->true_pose;
     joints = impl_->trueJointsLocked();
-    t = impl_->clock.now_s();
+    movers = impl_->mover_pos_m;
   }
-  return impl_->render(pose, joints, t);
+  return impl_->render(pose, joints, movers);
+}
+
+std::vector<Eigen::Vector2d> Simulator::moverPositions() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->mover_pos_m;
 }
 
 }  // namespace clickgo::sim

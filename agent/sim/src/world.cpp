@@ -45,6 +45,13 @@ core::Polygon2D Obstacle::polygon() const {
 }
 
 Eigen::Vector2d Mover::positionAt(double t_s) const {
+  if (!std::isfinite(t_s) || t_s <= 0.0 || speed_mps <= 0.0) {
+    return positionAtDistance(0.0);
+  }
+  return positionAtDistance(speed_mps * t_s);
+}
+
+Eigen::Vector2d Mover::positionAtDistance(double distance_m) const {
   if (path_m.empty()) {
     return Eigen::Vector2d::Zero();
   }
@@ -52,10 +59,10 @@ Eigen::Vector2d Mover::positionAt(double t_s) const {
   for (std::size_t i = 1; i < path_m.size(); ++i) {
     length_m += (path_m[i] - path_m[i - 1]).norm();
   }
-  if (length_m <= 0.0 || speed_mps <= 0.0 || !std::isfinite(t_s) || t_s <= 0.0) {
+  if (length_m <= 0.0 || !std::isfinite(distance_m) || distance_m <= 0.0) {
     return path_m.front();
   }
-  double s = std::fmod(speed_mps * t_s, 2.0 * length_m);
+  double s = std::fmod(distance_m, 2.0 * length_m);
   if (s > length_m) {
     s = 2.0 * length_m - s;  // on the way back
   }

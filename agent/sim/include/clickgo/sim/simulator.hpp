@@ -18,6 +18,8 @@
 /// - Collision: the footprint against obstacles of any height, movers and the bounds is
 ///   checked every sub-step; a sub-step that would collide is not taken (the robot stops
 ///   where it was) and collided() latches. Moving away afterwards is allowed.
+/// - Movers walk back and forth along their paths but wait while their next step would
+///   come within 5 cm of the robot (people do not walk into a robot).
 /// - All methods are thread-safe; step() is meant to be called from one thread.
 
 #include <cstdint>
@@ -97,6 +99,8 @@ class Simulator final : public agent::RobotDriver {
   bool collided() const;
   /// @brief True distance driven (sum of |ds|), metres.
   double pathLength_m() const;
+  /// @brief Where each mover is now (world order).
+  std::vector<Eigen::Vector2d> moverPositions() const;
   /// @brief This trial's noise draw.
   const NoiseDraw& noise() const;
   /// The true camera rig (perturbed intrinsics) and true joints (with offsets).

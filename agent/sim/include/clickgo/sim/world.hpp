@@ -41,13 +41,17 @@ struct Obstacle {
 };
 
 /// @brief A moving cylinder (a person) going back and forth along its path at speed_mps.
+/// In the simulator a mover waits while its next step would touch the robot (people do not
+/// walk into a robot), so its position depends on the run, not only on the time.
 struct Mover {
   double radius_m = 0.25;
   double height_m = 1.7;
   double speed_mps = 0.8;
   std::vector<Eigen::Vector2d> path_m;  ///< back and forth along it
-  /// Position at time t_s (t = 0 at path_m[0]; reverses at each end).
+  /// Position at time t_s walking freely (t = 0 at path_m[0]; reverses at each end).
   Eigen::Vector2d positionAt(double t_s) const;
+  /// Position after walking distance_m along the back-and-forth path.
+  Eigen::Vector2d positionAtDistance(double distance_m) const;
 };
 
 /// @brief A painted rectangle on the floor (the paper's target areas).

@@ -61,7 +61,14 @@ class Projector {
   ///        are refused as beyond_range
   Projector(const CameraModel& camera, const Eigen::Isometry3d& base_T_optical, double max_range_m);
 
+  /// @brief Pixel -> floor point (paper eq. 3-5). Refusals, in this order:
+  /// outside_image (pixel not in [0, w) x [0, h), or where the lens model cannot be
+  /// inverted), above_horizon (the ray does not go down, or meets z = 0 behind the camera),
+  /// beyond_range (farther than max_range_m from the base origin; point_m is still set).
   FloorHit pixelToFloor(const Pixel& p) const;
+  /// @brief Floor point -> pixel. behind_camera when the point is not in front of the
+  /// camera; outside_image when it projects outside the image or beyond the lens model's
+  /// valid region (the pixel is still set, except for behind_camera).
   PixelHit floorToPixel(const Eigen::Vector2d& floor_m) const;
   /// @brief Projects a closed polygon (closed=true) or a polyline on the floor into the
   /// image, densified so that lens distortion bends straight edges correctly.

@@ -88,6 +88,36 @@ TEST(NodeOptions, MissingSecurityFileIsNamed) {
   EXPECT_NE(errorOf(o).find("not a directory"), std::string::npos) << errorOf(o);
 }
 
+TEST(Logging, NothingGoesToStdout) {
+  // stdout carries the agent's JSON event stream (--log-json): the transport's warnings and
+  // Fast DDS's own errors must go to stderr.
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("clickgo_junk_sec_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  for (const char* f : {"identity_ca.pem", "cert.pem", "key.pem", "permissions_ca.pem",
+                        "governance.p7s", "permissions.p7s"}) {
+    std::ofstream(dir / f) << "not a certificate";
+  }
+  ::testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStderr();
+  {
+    Node node(loopbackOptions(27, "webot_1"));
+    auto writer = node.createWriter<Scan>();
+    Scan scan;
+    scan.angles_rad.assign(20000, 0.0f);
+    EXPECT_FALSE(writer->write(scan));
+    auto o = loopbackOptions(27, "webot_1");
+    o.security_dir = dir.string();
+    EXPECT_THROW(Node secured(o), TransportError);  // Fast DDS logs errors on the way
+    waitUntil([] { return false; }, 0.3);           // its log thread is asynchronous
+  }
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  std::filesystem::remove_all(dir);
+  EXPECT_EQ(out, "");
+  EXPECT_NE(err.find("refused to send an oversized sample"), std::string::npos) << err;
+}
+
 TEST(Topics, NamesFollowTheSpec) {
   EXPECT_STREQ(topicName(TopicId::robots), "clickgo/robots");
   EXPECT_STREQ(topicName(TopicId::video), "clickgo/video");

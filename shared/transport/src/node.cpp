@@ -4,8 +4,6 @@
 
 #include "clickgo/transport/node.hpp"
 
-#include <spdlog/spdlog.h>
-
 #include <atomic>
 #include <cmath>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -27,6 +25,7 @@
 
 #include "commandsPubSubTypes.h"
 #include "convert.hpp"
+#include "log.hpp"
 #include "qos.hpp"
 #include "robotsPubSubTypes.h"
 #include "telemetryPubSubTypes.h"
@@ -101,9 +100,9 @@ void invokeUser(const char* topic, const char* what, const F& f, Args&&... args)
   try {
     f(std::forward<Args>(args)...);
   } catch (const std::exception& e) {
-    spdlog::error("{}: {} callback threw: {}", topic, what, e.what());
+    transportLog().error("{}: {} callback threw: {}", topic, what, e.what());
   } catch (...) {
-    spdlog::error("{}: {} callback threw a non-standard exception", topic, what);
+    transportLog().error("{}: {} callback threw a non-standard exception", topic, what);
   }
 }
 
@@ -251,7 +250,7 @@ class WriterImpl {
     try {
       return writer_->write(sample);
     } catch (const std::exception& e) {
-      spdlog::error("{}: write failed: {}", topicName(id_), e.what());
+      transportLog().error("{}: write failed: {}", topicName(id_), e.what());
       return false;
     }
   }
@@ -347,7 +346,7 @@ class ReaderListener : public ReaderListenerBase {
   void dropped(const std::string& why) {
     const auto n = ++dropped_;
     if (n == 1 || n % 100 == 0) {
-      spdlog::warn("{}: dropped an oversized sample ({} so far): {}", topic_, n, why);
+      transportLog().warn("{}: dropped an oversized sample ({} so far): {}", topic_, n, why);
     }
   }
 
@@ -434,6 +433,7 @@ class NodeImpl {
  public:
   explicit NodeImpl(const NodeOptions& options) : core_(std::make_shared<NodeCore>()) {
     validate(options);
+    routeFastDdsLog();
     core_->options = options;
     const dds::DomainParticipantQos qos = participantQos(options);  // may throw (security)
     core_->participant = dds::DomainParticipantFactory::get_instance()->create_participant(
@@ -454,8 +454,12 @@ class NodeImpl {
     if (core_->participant != nullptr) {
       // Mandatory order: a participant left to the factory's static destructor crashes at
       // exit with security on, and leaves /dev/shm files behind.
-      core_->participant->delete_contained_entities();
-      dds::DomainParticipantFactory::get_instance()->delete_participant(core_->participant);
+      if (core_->participant->delete_contained_entities() != ReturnCode_t::RETCODE_OK ||
+          dds::DomainParticipantFactory::get_instance()->delete_participant(core_->participant) !=
+              ReturnCode_t::RETCODE_OK) {
+        transportLog().error("domain {}: the DDS participant could not be deleted cleanly",
+                             core_->options.domain_id);
+      }
       core_->participant = nullptr;
     }
   }
@@ -504,12 +508,13 @@ bool Writer<M>::write(const M& message) {
     detail::toIdl(message, &sample);
     std::string why;
     if (!detail::withinLimits(sample, &why)) {
-      spdlog::warn("{}: refused to send an oversized sample: {}", topicName(TopicOf<M>::id), why);
+      detail::transportLog().warn("{}: refused to send an oversized sample: {}",
+                                  topicName(TopicOf<M>::id), why);
       return false;
     }
     return impl_->write(&sample);
   } catch (const std::exception& e) {
-    spdlog::error("{}: write failed: {}", topicName(TopicOf<M>::id), e.what());
+    detail::transportLog().error("{}: write failed: {}", topicName(TopicOf<M>::id), e.what());
     return false;
   }
 }

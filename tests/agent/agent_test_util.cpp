@@ -91,6 +91,13 @@ Child spawn(const std::vector<std::string>& argv, const std::string& stdout_file
   return c;
 }
 
+Child::~Child() {
+  if (pid > 0) {
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+  }
+}
+
 int Child::waitExit(double timeout_s) {
   const double start = steadyNow();
   while (steadyNow() - start < timeout_s) {

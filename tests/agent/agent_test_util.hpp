@@ -35,6 +35,12 @@ double steadyNow();
 
 /// A child process; stdout goes to stdout_file when given.
 struct Child {
+  Child() = default;
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+  Child(Child&& other) noexcept : pid(other.pid) { other.pid = -1; }
+  /// Kills (SIGKILL) and reaps a child still running, so a failed test never hangs on it.
+  ~Child();
   pid_t pid = -1;
   /// Sends sig and waits; returns the exit status (exit code, or 128 + signal).
   int signalAndWait(int sig, double timeout_s = 20.0);

@@ -185,12 +185,15 @@ TEST_F(AgentDds, DestroyingTheClientStopsTheRobotAndSuspendsTheGoalUntilResumed)
 }
 
 TEST_F(AgentDds, KillingAConsoleProcessStopsTheJoystickWithin500ms) {
-  // The in-process client stays silent; a separate console process drives.
-  client_->setHeartbeat(false);
+  // A separate console process drives; then the in-process client falls silent.
   test::Child console = test::spawn({CLICKGO_TEST_CONSOLE_BIN, std::to_string(options_.domain_id),
                                      options_.robot_id, "0.25", "0.0"});
   ASSERT_GT(console.pid, 0);
   ASSERT_GE(test::waitUntil([&] { return agent_->snapshot().commanded_v_mps > 0.1; }, 15.0), 0.0);
+  client_->setHeartbeat(false);
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  ASSERT_EQ(agent_->snapshot().link, "up");
+  ASSERT_GT(agent_->snapshot().commanded_v_mps, 0.1);
   const double t0 = test::steadyNow();
   kill(console.pid, SIGKILL);
   const double stopped = test::waitUntil(
@@ -206,13 +209,15 @@ TEST_F(AgentDds, KillingAConsoleProcessStopsTheJoystickWithin500ms) {
 }
 
 TEST_F(AgentDds, KillingAConsoleProcessSuspendsTheGoalWithin500ms) {
-  // Heartbeats come from a console process; the goal from the in-process client.
-  client_->setHeartbeat(false);
+  // Heartbeats come from a console process; the goal from the in-process client, which
+  // falls silent once the process is up.
   test::Child console = test::spawn(
       {CLICKGO_TEST_CONSOLE_BIN, std::to_string(options_.domain_id), options_.robot_id});
   ASSERT_GT(console.pid, 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  ASSERT_EQ(agent_->snapshot().link, "up");
+  std::this_thread::sleep_for(std::chrono::milliseconds(2000));  // discovery
+  client_->setHeartbeat(false);
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  ASSERT_EQ(agent_->snapshot().link, "up") << "the console process keeps the link up";
   const std::uint64_t id = clickOn(*client_, {2.0, 0.0}, 41);
   ASSERT_TRUE(waitState(*client_, "navigating", 5.0, id));
   ASSERT_GE(test::waitUntil([&] { return agent_->snapshot().commanded_v_mps > 0.05; }, 10.0), 0.0);

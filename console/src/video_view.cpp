@@ -32,19 +32,24 @@ void drawLabel(QPainter& p, const QPointF& anchor, const QString& text, const QC
   f.setBold(true);
   p.setFont(f);
   const QFontMetricsF fm(f);
-  QRectF r = fm.boundingRect(text).adjusted(-10, -6, 10, 6);
+  const QRectF area = bounds.adjusted(4, 4, -4, -4);
+  QRectF r = fm.boundingRect(QRectF(0, 0, area.width() - 20, 1000), Qt::TextWordWrap, text)
+                 .adjusted(-10, -6, 10, 6);
   r.moveTopLeft(anchor + QPointF(18, 18));
-  if (r.right() > bounds.right()) {
-    r.moveRight(anchor.x() - 18);
+  if (r.right() > area.right()) {
+    r.moveRight(anchor.x() - 18);  // left of the pointer
   }
-  if (r.bottom() > bounds.bottom()) {
-    r.moveBottom(anchor.y() - 18);
+  if (r.left() < area.left()) {
+    r.moveLeft(area.left());
+  }
+  if (r.bottom() > area.bottom()) {
+    r.moveBottom(anchor.y() - 18);  // above the pointer
   }
   p.setPen(QPen(edge, 3));
   p.setBrush(QColor(0, 0, 0, 200));
   p.drawRoundedRect(r, 6, 6);
   p.setPen(Qt::white);
-  p.drawText(r, Qt::AlignCenter, text);
+  p.drawText(r, Qt::AlignCenter | Qt::TextWordWrap, text);
 }
 
 void drawBanner(QPainter& p, const QRect& area, const QString& text) {
@@ -107,7 +112,7 @@ void VideoView::paintEvent(QPaintEvent*) {
     for (const auto& piece : o.path_ribbon) {
       p.setPen(QPen(QColor(40, 120, 255), 2));
       p.setBrush(QColor(40, 120, 255, 90));
-      p.drawPolygon(toPolygon(l, piece));
+      p.drawPolygon(toPolygon(l, piece), Qt::WindingFill);
     }
     p.setPen(QPen(QColor(230, 240, 255), 2, Qt::DashLine));
     p.setBrush(Qt::NoBrush);
@@ -148,6 +153,14 @@ void VideoView::paintEvent(QPaintEvent*) {
         p.drawPolyline(toPolygon(l, piece));
       }
       const QPointF at = toWidget(l, o.hover_pixel);
+      if (!o.hover_ok && o.hover_footprint.empty()) {
+        // Nothing to place on the floor there: a cross where the pointer is.
+        for (const int width : {7, 4}) {
+          p.setPen(QPen(width == 7 ? QColor(Qt::black) : c, width, Qt::SolidLine, Qt::RoundCap));
+          p.drawLine(at + QPointF(-10, -10), at + QPointF(10, 10));
+          p.drawLine(at + QPointF(-10, 10), at + QPointF(10, -10));
+        }
+      }
       QString text = QString::fromStdString(o.hover_text);
       if (o.hover_ok) {
         const auto& hit = model_->hover().hit;

@@ -37,26 +37,28 @@ void appendProjected(const core::Projector& p, const core::Polygon2D& poly, bool
   out->insert(out->end(), pieces.begin(), pieces.end());
 }
 
-/// The planned path up to its vertex nearest to the goal, then the goal: the navigator's
-/// path may run on past the goal (a PTG trajectory to its free distance).
+/// The planned path up to where it first comes nearest to the goal, then the goal: the
+/// navigator's path may be a PTG trajectory running on past the goal with the goal appended.
 std::vector<core::Pose2D> pathToGoal(const std::vector<core::Pose2D>& poses,
                                      const core::Pose2D& goal) {
-  if (poses.empty()) {
-    return {};
+  auto dist = [&](const core::Pose2D& p) { return std::hypot(p.x_m - goal.x_m, p.y_m - goal.y_m); };
+  std::size_t n = poses.size();
+  while (n > 0 && dist(poses[n - 1]) < 1e-3) {
+    --n;  // the goal itself, appended
   }
-  std::size_t nearest = 0;
+  if (n == 0) {
+    return poses;
+  }
   double best = 1e18;
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    const double d = std::hypot(poses[i].x_m - goal.x_m, poses[i].y_m - goal.y_m);
-    if (d < best) {
-      best = d;
-      nearest = i;
-    }
+  for (std::size_t i = 0; i < n; ++i) {
+    best = std::min(best, dist(poses[i]));
   }
-  std::vector<core::Pose2D> out(poses.begin(), poses.begin() + static_cast<long>(nearest) + 1);
-  if (best > 1e-3) {
-    out.push_back(goal);
+  std::size_t cut = 0;
+  while (cut < n && dist(poses[cut]) > best + 0.02) {
+    ++cut;
   }
+  std::vector<core::Pose2D> out(poses.begin(), poses.begin() + static_cast<long>(cut) + 1);
+  out.push_back(goal);
   return out;
 }
 

@@ -203,7 +203,7 @@ TEST(ViewModel, PathIsDrawnOnlyUpToTheGoal) {
   r.vm.onNavStatus(ns);
   transport::Path path;  // a trajectory running on to 4 m, then the goal appended
   for (int i = 0; i <= 16; ++i) {
-    path.poses.push_back({0.25 * i, 0.0, 0.0});
+    path.poses.push_back({0.25 * i, 0.01 * i, 0.0});
   }
   path.poses.push_back(ns.goal);
   r.vm.onPath(path);

@@ -197,11 +197,24 @@ TEST(ConsoleEndToEnd, ClickOnTheMarkArrivesKeysDriveKillStops) {
   const int sx = static_cast<int>(std::floor(map->ox + map->scale * (centre_px.pixel.u + 0.5)));
   const int sy = static_cast<int>(std::floor(map->oy + map->scale * (centre_px.pixel.v + 0.5)));
 
-  // A refused point first: the wall above the floor, for the screenshot.
-  run("xdotool mousemove " + std::to_string(sx) + " " +
-      std::to_string(static_cast<int>(map->oy + map->scale * 30.0)));
+  auto toScreen = [&](const clickgo::core::Pixel& px) {
+    return std::to_string(static_cast<int>(std::floor(map->ox + map->scale * (px.u + 0.5)))) + " " +
+           std::to_string(static_cast<int>(std::floor(map->oy + map->scale * (px.v + 0.5))));
+  };
+  // Refused points first, for the screenshots: the wall above the floor, and the floor just
+  // before the far wall (the robot would not fit there).
+  run("xdotool mousemove " + toScreen({centre_px.pixel.u, 30.0}));
   sleepS(0.8);
-  screenshot("console_e2e_refused.png");
+  screenshot("console_e2e_refused_sky.png");
+  const YAML::Node bounds = YAML::LoadFile(world_file)["bounds_m"];
+  const Eigen::Vector2d near_wall_world(bounds[1].as<double>() - 0.12, mark.centre_world.y() + 0.6);
+  const auto near_wall =
+      proj.floorToPixel(clickgo::core::transformPoint(base_T_world, near_wall_world));
+  if (near_wall.ok()) {
+    run("xdotool mousemove " + toScreen(near_wall.pixel));
+    sleepS(0.8);
+    screenshot("console_e2e_refused.png");
+  }
 
   // 1. Hover, click, arrive.
   run("xdotool mousemove " + std::to_string(sx) + " " + std::to_string(sy));

@@ -69,6 +69,8 @@ struct Controller::Impl {
   double best_distance_time_s = 0.0;
   double goal_start_s = 0.0;
   double stale_since_s = -1.0;
+  double collision_since_s = -1.0;
+  double backoff_until_s = -1e9;
   bool detour_active = false;
   int detours = 0;  // since the last progress
   double travelled_m = 0.0;
@@ -123,6 +125,17 @@ struct Controller::Impl {
     detour_from = pose;
     detour_start_s = now;
     navigator->navigateTo(via);
+  }
+
+  /// True when the footprint moved 0.15 m backwards touches no obstacle point.
+  bool rearIsClear(const std::vector<Eigen::Vector2d>& obstacles) const {
+    const core::Pose2D back{-0.15, 0.0, 0.0};
+    for (const auto& p : obstacles) {
+      const Eigen::Vector2d local = core::transformPoint(core::inverse(back), p);
+      if (local.x() < 0.0 && pointInInflatedPolygon(robot.footprint_m, local, 0.03))
+        return false;
+    }
+    return true;
   }
 
   void endDetour(double now) {
@@ -194,6 +207,8 @@ struct Controller::Impl {
     detour_active = false;
     detour_end_s = -1e9;
     detours = 0;
+    collision_since_s = -1.0;
+    backoff_until_s = -1e9;
     travelled_m = 0.0;
     start_distance_m = best_distance_m;
     last_pose = localizer.pose();
@@ -287,6 +302,18 @@ struct Controller::Impl {
         approach.reset();
       }
     }
+    if (phase == Phase::approach && approach.phase() == ApproachPhase::driving &&
+        !approachIsClear(pose, status.goal_odom, robot.footprint_m, obstacles, 0.0,
+                         approach.limits().turn_first_rad)) {
+      // Something (a person) stepped into the way: back to the reactive navigator, or
+      // wait when already next to the goal.
+      if (dist > 0.3) {
+        phase = Phase::reactive;
+      } else {
+        best_distance_time_s = std::max(best_distance_time_s, now - 1.0);
+        return {};
+      }
+    }
     if (phase == Phase::approach) {
       const ApproachCommand c = approach.step(pose, v, w, status.goal_odom, dt);
       if (c.phase == ApproachPhase::done) {
@@ -317,6 +344,17 @@ struct Controller::Impl {
       finish(NavState::failed, s.reason);
       return {};
     }
+    // Something (a person) is inside the robot's shape and the navigator freezes: back off
+    // slowly when the way behind is clear, so that both can pass.
+    collision_since_s =
+        s.apparent_collision ? (collision_since_s < 0 ? now : collision_since_s) : -1.0;
+    if (collision_since_s >= 0.0 && now - collision_since_s > 1.0 && now > backoff_until_s + 2.0) {
+      backoff_until_s = now + 3.5;  // about 0.35 m back
+    }
+    if (now < backoff_until_s) {
+      best_distance_time_s = std::max(best_distance_time_s, now - 6.0);
+      return rearIsClear(obstacles) ? VelocityCommand{-0.1, 0.0} : VelocityCommand{};
+    }
     if (s.kind == NavStep::Kind::reached && detour_active) {
       endDetour(now);
       return {};
@@ -329,7 +367,9 @@ struct Controller::Impl {
         approach.reset();
         return {};
       }
-      finish(NavState::failed, "the navigator stopped short of the goal");
+      // Stopped short (e.g. someone stood in the way): try again; the stuck timer and the
+      // travel budget bound the retries.
+      navigator->navigateTo(status.goal_odom);
       return {};
     }
     return {s.v_mps, s.w_radps};

@@ -378,6 +378,7 @@ NavStep ReactiveNavigator::step() {
     d.last_exception = e.what();
   }
   const State state = d.nav->getCurrentState();
+  out.apparent_collision = d.rif.ev_collision;
   out.v_mps = d.rif.got_cmd ? d.rif.cmd_v : 0.0;
   out.w_radps = d.rif.got_cmd ? d.rif.cmd_w : 0.0;
   if (!std::isfinite(out.v_mps) || !std::isfinite(out.w_radps))
@@ -409,7 +410,7 @@ NavStep ReactiveNavigator::step() {
   // Pitfall 3: errors inside the step revert to NAVIGATING; detect them ourselves.
   if (d.consecutive_exceptions >= 10)
     return fail("navigator error: " + d.last_exception);
-  if (d.consecutive_emergency >= 20) {
+  if (d.consecutive_emergency >= 120) {
     return fail("navigator keeps stopping (sensing or command failure)");
   }
   if (state == State::IDLE && d.fed_is_final && d.rif.ev_end) {

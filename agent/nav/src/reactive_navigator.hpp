@@ -32,6 +32,7 @@ struct NavStep {
   double v_mps = 0.0;
   double w_radps = 0.0;
   std::string reason;
+  bool apparent_collision = false;  ///< an obstacle point inside the robot shape
 };
 
 class ReactiveNavigator {

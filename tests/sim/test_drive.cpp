@@ -161,8 +161,12 @@ TEST(Drive, CollisionLatchesAndStopsTheRobotOutsideTheObstacle) {
   sim.commandVelocity(0.4, 0.0);
   sim.step(3.0);
   EXPECT_FALSE(sim.collided());
+  EXPECT_FALSE(sim.firstCollision());
   sim.step(5.0);
   EXPECT_TRUE(sim.collided());
+  ASSERT_TRUE(sim.firstCollision());
+  EXPECT_EQ(sim.firstCollision()->what, "obstacle 0");
+  EXPECT_NEAR(sim.firstCollision()->v_mps, 0.4, 1e-9);
   const double front = webot().footprint_m[0].x();
   EXPECT_LE(sim.truePose().x_m + front, 1.45);  // never passes through
   EXPECT_GT(sim.truePose().x_m + front, 1.40);  // stopped at the wall
@@ -184,6 +188,7 @@ TEST(Drive, BoundsAndCylindersCollideToo) {
     sim.step(10.0);
     EXPECT_TRUE(sim.collided());
     EXPECT_GT(sim.truePose().x_m + webot().footprint_m[1].x(), -2.0);
+    EXPECT_EQ(sim.firstCollision()->what, "bounds");
   }
   {
     World w = emptyWorld(30.0);
@@ -208,7 +213,7 @@ TEST(Drive, MoversGoBackAndForthAndCanHitAStandingRobot) {
   EXPECT_TRUE(m.positionAt(12.0).isApprox(Eigen::Vector2d(0.0, 0.0)));  // home again
 }
 
-TEST(Drive, MoversWaitForTheRobotButTheRobotCanHitThem) {
+TEST(Drive, MoversWaitForTheRobotThenTurnBack) {
   World w = emptyWorld(5.0);
   Mover person;
   person.speed_mps = 0.8;
@@ -217,21 +222,34 @@ TEST(Drive, MoversWaitForTheRobotButTheRobotCanHitThem) {
   Simulator sim(w, webot(), {});
   sim.step(3.0);
   EXPECT_TRUE(sim.moverPositions()[0].isApprox(Eigen::Vector2d(4.0 - 0.8 * 3.0, 0.0)));
-  sim.step(5.0);
-  EXPECT_FALSE(sim.collided());  // the person stopped in front of the robot
+  sim.step(2.0);  // it reaches the robot at about 4.35 s and waits
+  EXPECT_FALSE(sim.collided());
   const double front = webot().footprint_m[0].x();
   const double waiting_x = sim.moverPositions()[0].x();
   EXPECT_NEAR(waiting_x, front + person.radius_m + 0.05, 0.01);
   sim.takeScan();
   sim.step(0.1);
   EXPECT_NEAR(beamAt(*sim.takeScan(), 0.0), waiting_x - 0.25 - webot().lidar.x_m, 1e-3);
-  sim.commandVelocity(-0.2, 0.0);  // the robot backs off: the person walks on
-  sim.step(2.0);
-  EXPECT_LT(sim.moverPositions()[0].x(), waiting_x - 0.2);
+  sim.step(0.9);  // waited 1.75 s: still there
+  EXPECT_EQ(sim.moverPositions()[0].x(), waiting_x);
+  sim.step(1.0);  // gave up at 2 s and walks back
+  EXPECT_GT(sim.moverPositions()[0].x(), waiting_x + 0.4);
   EXPECT_FALSE(sim.collided());
-  sim.commandVelocity(0.4, 0.0);  // the robot drives into the person: a collision
-  sim.step(3.0);
+}
+
+TEST(Drive, TheRobotCanHitAMover) {
+  World w = emptyWorld(5.0);
+  Mover person;
+  person.speed_mps = 0.0;  // standing
+  person.path_m = {{2.0, 0.0}, {2.0, 1.0}};
+  w.movers.push_back(person);
+  Simulator sim(w, webot(), {});
+  sim.commandVelocity(0.4, 0.0);
+  sim.step(8.0);
   EXPECT_TRUE(sim.collided());
+  ASSERT_TRUE(sim.firstCollision());
+  EXPECT_EQ(sim.firstCollision()->what, "mover 0");
+  EXPECT_LE(sim.truePose().x_m + webot().footprint_m[0].x(), 2.0 - 0.25);
 }
 
 TEST(Noise, IdealIsZeroRealisticFollowsTheSpec) {

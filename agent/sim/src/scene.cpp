@@ -216,13 +216,13 @@ double castRay(const Scene& scene, const Eigen::Vector2d& o, const Eigen::Vector
   return best;
 }
 
-bool polygonCollides(const Scene& scene, const core::Polygon2D& poly) {
+int firstContact(const Scene& scene, const core::Polygon2D& poly) {
   const auto& b = scene.bounds_m;
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
   double reach = 0.0;
   for (const auto& p : poly) {
     if (p.x() <= b[0] || p.x() >= b[1] || p.y() <= b[2] || p.y() >= b[3]) {
-      return true;
+      return kContactBounds;
     }
     c += p;
   }
@@ -231,36 +231,37 @@ bool polygonCollides(const Scene& scene, const core::Polygon2D& poly) {
     reach = std::max(reach, (p - c).norm());
   }
   const std::size_t n = poly.size();
-  for (const Solid& s : scene.solids) {
+  for (std::size_t k = 0; k < scene.solids.size(); ++k) {
+    const Solid& s = scene.solids[k];
     if ((s.center_m - c).norm() > s.radius_m + reach) {
       continue;
     }
     if (s.kind == Solid::Kind::cylinder) {
       if (circleTouchesPolygon(s.center_m, s.radius_m, poly)) {
-        return true;
+        return static_cast<int>(k);
       }
       continue;
     }
     for (const auto& p : poly) {
       if (insideConvex(s, p)) {
-        return true;
+        return static_cast<int>(k);
       }
     }
     for (const auto& q : s.polygon) {
       if (insidePolygon(poly, q)) {
-        return true;
+        return static_cast<int>(k);
       }
     }
     const std::size_t m = s.polygon.size();
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t j = 0; j < m; ++j) {
         if (segmentsIntersect(poly[i], poly[(i + 1) % n], s.polygon[j], s.polygon[(j + 1) % m])) {
-          return true;
+          return static_cast<int>(k);
         }
       }
     }
   }
-  return false;
+  return kNoContact;
 }
 
 }  // namespace clickgo::sim::detail

@@ -46,7 +46,14 @@ bool circleTouchesPolygon(const Eigen::Vector2d& c, double r, const core::Polygo
 double castRay(const Scene& scene, const Eigen::Vector2d& origin, const Eigen::Vector2d& dir,
                double min_height_m);
 
+constexpr int kNoContact = -1;
+constexpr int kContactBounds = -2;
+/// @brief What the polygon (world frame) touches first: the index of a solid, kContactBounds
+/// when it leaves the bounds, kNoContact when it is free.
+int firstContact(const Scene& scene, const core::Polygon2D& polygon_world);
 /// @brief True when the polygon (world frame) touches a solid or leaves the bounds.
-bool polygonCollides(const Scene& scene, const core::Polygon2D& polygon_world);
+inline bool polygonCollides(const Scene& scene, const core::Polygon2D& polygon_world) {
+  return firstContact(scene, polygon_world) != kNoContact;
+}
 
 }  // namespace clickgo::sim::detail

@@ -46,6 +46,8 @@ struct FrameSnapshot {
 
 /// A mover waits while its next step would come closer than this to the robot.
 constexpr double kMoverClearance_m = 0.05;
+/// After waiting this long for the robot, a mover turns back.
+constexpr double kMoverPatience_s = 2.0;
 
 }  // namespace
 
@@ -67,12 +69,15 @@ struct Simulator::Impl {
   detail::Scene scene;                       ///< statics + movers at their current positions
   std::vector<double> mover_walked_m;        ///< distance walked by each mover
   std::vector<Eigen::Vector2d> mover_pos_m;  ///< current position of each mover
+  std::vector<double> mover_dir;             ///< +1 walking on, -1 walking back
+  std::vector<double> mover_waited_s;        ///< how long each mover has been waiting
   core::Pose2D true_pose;
   core::Pose2D odom_pose;  ///< odometry frame = the start pose (starts at 0, 0, 0)
   double v_mps = 0.0, w_radps = 0.0;
   double cmd_v_mps = 0.0, cmd_w_radps = 0.0;
   double odom_v_mps = 0.0, odom_w_radps = 0.0;
   bool collided = false;
+  std::optional<CollisionEvent> first_collision;
   double path_m = 0.0;
   core::JointValues joints_deg;   ///< commanded = what the agent believes
   std::uint64_t scan_index = 0;   ///< scan k is due at k / lidar_rate_hz
@@ -141,11 +146,15 @@ struct Simulator::Impl {
     const core::Polygon2D robot = placed(configured.footprint_m, true_pose);
     for (std::size_t i = 0; i < world.movers.size(); ++i) {
       const Mover& m = world.movers[i];
-      const double next_s = mover_walked_m[i] + m.speed_mps * h;
+      const double next_s = mover_walked_m[i] + mover_dir[i] * m.speed_mps * h;
       const Eigen::Vector2d next = m.positionAtDistance(next_s);
       if (!detail::circleTouchesPolygon(next, m.radius_m + kMoverClearance_m, robot)) {
         mover_walked_m[i] = next_s;
         mover_pos_m[i] = next;
+        mover_waited_s[i] = 0.0;
+      } else if ((mover_waited_s[i] += h) >= kMoverPatience_s) {
+        mover_dir[i] = -mover_dir[i];  // gives up and turns back
+        mover_waited_s[i] = 0.0;
       }
     }
     detail::placeMovers(mover_pos_m, scene);
@@ -159,8 +168,20 @@ struct Simulator::Impl {
                                  limits.max_ang_accel_radps2, h);
     const core::Pose2D next = detail::integrateArc(true_pose, v_mps, w_radps, h);
     if (v_mps != 0.0 || w_radps != 0.0 || !world.movers.empty()) {
-      const bool hit_now = detail::polygonCollides(scene, placed(configured.footprint_m, next));
-      if (hit_now) {
+      const int contact = detail::firstContact(scene, placed(configured.footprint_m, next));
+      if (contact != detail::kNoContact) {
+        if (!collided) {
+          CollisionEvent e;
+          e.t_s = clock.now_s() + h;
+          e.pose = true_pose;
+          e.v_mps = v_mps;
+          e.w_radps = w_radps;
+          const auto n_static = static_cast<int>(statics.size());
+          e.what = contact == detail::kContactBounds ? "bounds"
+                   : contact < n_static              ? "obstacle " + std::to_string(contact)
+                                        : "mover " + std::to_string(contact - n_static);
+          first_collision = e;
+        }
         collided = true;  // latches; the robot stops where it was
         v_mps = 0.0;
         w_radps = 0.0;
@@ -213,6 +234,8 @@ Simulator::Simulator(World world, core::RobotConfig configured, SimOptions optio
   }
   s.true_pose = s.world.start;
   s.mover_walked_m.assign(s.world.movers.size(), 0.0);
+  s.mover_dir.assign(s.world.movers.size(), 1.0);
+  s.mover_waited_s.assign(s.world.movers.size(), 0.0);
   for (const Mover& m : s.world.movers) {
     s.mover_pos_m.push_back(m.positionAtDistance(0.0));
   }
@@ -352,6 +375,11 @@ core::Pose2D Simulator::truePose() const {
 bool Simulator::collided() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   return impl_->collided;
+}
+
+std::optional<CollisionEvent> Simulator::firstCollision() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->first_collision;
 }
 
 double Simulator::pathLength_m() const {

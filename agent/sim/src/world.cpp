@@ -59,10 +59,13 @@ Eigen::Vector2d Mover::positionAtDistance(double distance_m) const {
   for (std::size_t i = 1; i < path_m.size(); ++i) {
     length_m += (path_m[i] - path_m[i - 1]).norm();
   }
-  if (length_m <= 0.0 || !std::isfinite(distance_m) || distance_m <= 0.0) {
+  if (length_m <= 0.0 || !std::isfinite(distance_m)) {
     return path_m.front();
   }
   double s = std::fmod(distance_m, 2.0 * length_m);
+  if (s < 0.0) {
+    s += 2.0 * length_m;  // walked "backwards" past the start: the same cycle
+  }
   if (s > length_m) {
     s = 2.0 * length_m - s;  // on the way back
   }

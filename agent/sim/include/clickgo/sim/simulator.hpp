@@ -19,7 +19,8 @@
 ///   checked every sub-step; a sub-step that would collide is not taken (the robot stops
 ///   where it was) and collided() latches. Moving away afterwards is allowed.
 /// - Movers walk back and forth along their paths but wait while their next step would
-///   come within 5 cm of the robot (people do not walk into a robot).
+///   come within 5 cm of the robot (people do not walk into a robot); after waiting 2 s
+///   they turn back.
 /// - All methods are thread-safe; step() is meant to be called from one thread.
 
 #include <cstdint>
@@ -65,6 +66,14 @@ struct SimOptions {
   bool render_camera = true;  ///< false: frames still come (ids, stamps, joints), bgr empty
 };
 
+/// @brief The first collision of a run (ground truth, for reports).
+struct CollisionEvent {
+  double t_s = 0.0;                   ///< sim time
+  core::Pose2D pose;                  ///< true pose where the robot stopped
+  double v_mps = 0.0, w_radps = 0.0;  ///< true speeds it hit with
+  std::string what;                   ///< "bounds", "obstacle <i>" (world order) or "mover <i>"
+};
+
 /// @brief The simulated robot in its world; a RobotDriver driven by step().
 class Simulator final : public agent::RobotDriver {
  public:
@@ -97,6 +106,8 @@ class Simulator final : public agent::RobotDriver {
   core::Pose2D truePose() const;
   /// @brief True once the footprint has touched anything (latched).
   bool collided() const;
+  /// @brief The first collision, if any (what, when, where, how fast).
+  std::optional<CollisionEvent> firstCollision() const;
   /// @brief True distance driven (sum of |ds|), metres.
   double pathLength_m() const;
   /// @brief Where each mover is now (world order).

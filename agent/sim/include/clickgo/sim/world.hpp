@@ -42,7 +42,8 @@ struct Obstacle {
 
 /// @brief A moving cylinder (a person) going back and forth along its path at speed_mps.
 /// In the simulator a mover waits while its next step would touch the robot (people do not
-/// walk into a robot), so its position depends on the run, not only on the time.
+/// walk into a robot) and turns back after 2 s of waiting, so its position depends on the
+/// run, not only on the time.
 struct Mover {
   double radius_m = 0.25;
   double height_m = 1.7;

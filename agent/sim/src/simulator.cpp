@@ -60,7 +60,7 @@ struct Simulator::Impl {
   double field_radius = 0.0;
   detail::DriveLimits limits;
   std::vector<detail::Solid> statics;
-  std::shared_ptr<const detail::CameraRenderer> renderer;
+  mutable std::shared_ptr<const detail::CameraRenderer> renderer;
   mutable std::mutex renderer_mutex;  // lazy construction when render_camera is off
 
   mutable std::mutex mutex;  // guards everything below
@@ -109,7 +109,7 @@ struct Simulator::Impl {
   const detail::CameraRenderer& camera() const {
     std::lock_guard<std::mutex> lock(renderer_mutex);
     if (!renderer) {
-      const_cast<Impl*>(this)->renderer = detail::CameraRenderer::shared(true_camera);
+      renderer = detail::CameraRenderer::shared(true_camera);
     }
     return *renderer;
   }

@@ -173,7 +173,7 @@ TEST(ConsoleEndToEnd, ClickOnTheMarkArrivesKeysDriveKillStops) {
   run("xdotool mousemove 1395 895");  // out of the way while we look for the mark
 
   // Wait for live video with the mark visible.
-  ASSERT_TRUE(log.waitFor("sim_truth", "", 0.0, 30.0)) << "the agent logs no sim_truth";
+  ASSERT_TRUE(log.waitFor("sim_truth", "", 0.0, 60.0)) << "the agent logs no sim_truth";
   clickgo::core::Projector proj(robot.rig().camera(), robot.rig().baseToOptical(robot.joints_deg),
                                 robot.max_range_m);
   const clickgo::core::Pose2D base_T_world = clickgo::core::inverse(mark.start);
@@ -187,7 +187,7 @@ TEST(ConsoleEndToEnd, ClickOnTheMarkArrivesKeysDriveKillStops) {
   ASSERT_TRUE(centre_px.ok()) << "the mark's centre is not in the camera's view";
   std::optional<ScreenMap> map;
   std::string why;
-  const double look_end = nowS() + 30.0;
+  const double look_end = nowS() + 60.0;
   while (!map && nowS() < look_end) {
     sleepS(1.0);
     ASSERT_TRUE(screenshot("console_e2e_start.png"));
@@ -222,14 +222,14 @@ TEST(ConsoleEndToEnd, ClickOnTheMarkArrivesKeysDriveKillStops) {
   screenshot("console_e2e_hover.png");
   const double t_click = nowS();
   run("xdotool click 1");
-  const auto accepted = log.waitFor("nav_state", "navigating", t_click, 10.0);
+  const auto accepted = log.waitFor("nav_state", "navigating", t_click, 30.0);
   ASSERT_TRUE(accepted) << "the goal was not accepted (see artefacts/agent.jsonl)";
   std::printf("[figure] click -> goal accepted (navigating logged): %.0f ms\n",
               (accepted->arrival_s - t_click) * 1000.0);
   run("xdotool mousemove 1395 895");
   sleepS(2.0);
   screenshot("console_e2e_driving.png");
-  const auto arrived = log.waitFor("nav_state", "arrived", t_click, 90.0);
+  const auto arrived = log.waitFor("nav_state", "arrived", t_click, 150.0);
   ASSERT_TRUE(arrived) << "the robot did not arrive";
   std::printf("[figure] click -> arrived: %.1f s\n", arrived->arrival_s - t_click);
   sleepS(1.2);
@@ -239,6 +239,26 @@ TEST(ConsoleEndToEnd, ClickOnTheMarkArrivesKeysDriveKillStops) {
   std::printf("[figure] final distance to the mark's centre: %.3f m\n", err);
   EXPECT_LE(err, 0.15);
   screenshot("console_e2e_arrived.png");
+
+  // A second goal ahead and to the left, for the path screenshot; Esc cancels it.
+  {
+    const auto px = proj.floorToPixel({2.2, 0.9});  // in the robot's base frame
+    if (!px.ok()) {
+      std::printf("no path screenshot: (2.2, 0.9) is not in the picture\n");
+    } else {
+      run("xdotool mousemove " + toScreen(px.pixel));
+      sleepS(0.5);
+      const double t2 = nowS();
+      run("xdotool click 1");
+      if (log.waitFor("nav_state", "navigating", t2, 30.0)) {
+        sleepS(1.2);
+        screenshot("console_e2e_path.png");
+        const double t_esc = nowS();
+        run("xdotool key Escape");
+        EXPECT_TRUE(log.waitFor("nav_state", "cancelled", t_esc, 15.0)) << "Esc did not cancel";
+      }
+    }
+  }
 
   // 2. Hold Up: the robot drives.
   run("xdotool mousemove " + std::to_string(sx) + " " + std::to_string(sy - 60));

@@ -15,6 +15,18 @@
 #include "clickgo/core/projection.hpp"
 
 namespace clickgo::service::test {
+namespace {
+
+/// Before any participant exists: intra-process delivery off (see the XML file), since agent
+/// and client share this process.
+const bool kNoIntraprocess = [] {
+  setenv("FASTRTPS_DEFAULT_PROFILES_FILE",
+         CLICKGO_TEST_RESOURCES "/agent/fastdds_no_intraprocess.xml", 0);
+  setenv("SKIP_DEFAULT_XML", "1", 0);
+  return true;
+}();
+
+}  // namespace
 
 int privateDomain() {
   return 160 + static_cast<int>(getpid() % 70);

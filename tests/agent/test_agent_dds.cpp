@@ -302,6 +302,29 @@ TEST_F(AgentDds, CommandsStampedBeforeAReconnectAreDropped) {
   EXPECT_EQ(agent_->snapshot().mode, "click");
 }
 
+TEST_F(AgentDds, JoystickPushedAtAWallStopsShortOfIt) {
+  // open_space's far wall is at x = 5.0; the webot's front edge is 0.22 m ahead of its origin.
+  TearDown();
+  AgentOptions o = test::agentOptions();
+  o.realtime_factor = 4.0;
+  startAgent(o);
+  client_->startJoystick(0.4, 0.0, 20.0);
+  const double waited = test::waitUntil(
+      [&] {
+        const auto s = agent_->snapshot();
+        return s.true_pose.x_m > 4.0 && s.commanded_v_mps == 0.0 && s.true_v_mps == 0.0;
+      },
+      60.0, 0.01);
+  const auto snap = agent_->snapshot();
+  client_->stopJoystick();
+  ASSERT_GE(waited, 0.0) << "x " << snap.true_pose.x_m;
+  const double gap = 5.0 - (snap.true_pose.x_m + 0.22);
+  EXPECT_GT(gap, 0.0);
+  EXPECT_LT(gap, 0.15);
+  EXPECT_FALSE(snap.collided);
+  EXPECT_EQ(snap.stop_cause, "obstacle");
+}
+
 TEST(AgentRealtime, TheRealtimeFactorScalesSimulatedTime) {
   AgentOptions o = test::agentOptions();
   o.realtime_factor = 3.0;

@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -52,7 +53,14 @@ void runAndStop(int sig) {
   transport::VideoFrame frame;
   ASSERT_TRUE(client.waitForFrame(10.0, &frame));
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // a sim_truth line or two
-  const auto shm = test::shmFilesOf(agent.pid);
+  // The agent's own files: those it has mapped that this process (the client) has not.
+  std::vector<std::string> shm;
+  const auto mine = test::shmFilesOf(getpid());
+  for (const auto& f : test::shmFilesOf(agent.pid)) {
+    if (std::find(mine.begin(), mine.end(), f) == mine.end()) {
+      shm.push_back(f);
+    }
+  }
   EXPECT_FALSE(shm.empty()) << "expected Fast DDS shared memory in use";
   EXPECT_EQ(agent.signalAndWait(sig, 20.0), 0);
   for (const auto& f : shm) {

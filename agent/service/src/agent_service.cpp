@@ -57,6 +57,11 @@ struct Inbound {
   double received_wall_s = 0.0;
 };
 
+/// Refusal code of a command safety did not admit.
+std::string admissionCode(safety::Admission a) {
+  return a == safety::Admission::no_link ? "no_link" : "stale_command";
+}
+
 bool isGoalActive(nav::NavState s) {
   return s == nav::NavState::navigating || s == nav::NavState::aligning;
 }
@@ -289,7 +294,7 @@ struct AgentService::Impl {
     }
     const safety::Admission a = supervisor.admitGoal(g.stamp_s);
     if (a != safety::Admission::accepted) {
-      refuse(std::string("stale_command"), safety::admissionName(a), "cmd_goal", g.goal_id);
+      refuse(admissionCode(a), safety::admissionName(a), "cmd_goal", g.goal_id);
       return false;
     }
     goal_ids.insert(g.goal_id);
@@ -321,7 +326,7 @@ struct AgentService::Impl {
     }
     const safety::Admission a = supervisor.admitControl(c.stamp_s, c.seq);
     if (a != safety::Admission::accepted) {
-      refuse("stale_command", safety::admissionName(a), "cmd_control", 0);
+      refuse(admissionCode(a), safety::admissionName(a), "cmd_control", 0);
       return;
     }
     using C = transport::CmdControl::Command;

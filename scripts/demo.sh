@@ -87,17 +87,22 @@ cleanup() {
   wait 2>/dev/null || true
   echo "[demo] stopped"
 }
-trap cleanup INT TERM EXIT
+trap 'cleanup; exit 130' INT TERM
+trap cleanup EXIT
 
+logs="$(mktemp -d /tmp/clickgo-demo-XXXXXX)"
 "$bin/clickgo-agent" --robot "$robot" --world "$world_file" --domain "$domain" \
-  --robot-id "$robot_id" &
+  --robot-id "$robot_id" --log-json >"$logs/agent.jsonl" 2>"$logs/agent.log" &
 agent_pid=$!
 "$bin/clickgo-console" --domain "$domain" --robot-id "$robot_id" &
 console_pid=$!
-echo "[demo] agent pid $agent_pid, console pid $console_pid — close the window or press Ctrl-C to stop"
+echo "[demo] agent pid $agent_pid (events in $logs/agent.jsonl), console pid $console_pid"
+echo "[demo] close the window or press Ctrl-C to stop"
 set +e
 wait -n "$agent_pid" "$console_pid"
 set -e
 if ! kill -0 "$agent_pid" 2>/dev/null; then
-  echo "[demo] the agent stopped; closing the console" >&2
+  echo "[demo] the agent stopped (see $logs/agent.log); closing the console" >&2
+else
+  echo "[demo] the console was closed; stopping the agent"
 fi

@@ -214,3 +214,25 @@ TEST(ViewModel, PathIsDrawnOnlyUpToTheGoal) {
   }
   EXPECT_NEAR(m.path_m.back().x(), 2.0, 1e-9);
 }
+
+TEST(ViewModel, ConnectsToTheFirstRobotDiscoveredAndSwitchesOnPick) {
+  ConsoleViewModel vm([] { return 10.0; });
+  QSignalSpy connect_to(&vm, &ConsoleViewModel::connectRobot);
+  EXPECT_TRUE(vm.bannerText().contains("Looking"));
+  transport::RobotAnnouncement a;
+  a.robot_id = "alpha";
+  a.name = "webot";
+  vm.onRobotAnnounced(a);
+  transport::RobotAnnouncement b = a;
+  b.robot_id = "beta";
+  vm.onRobotAnnounced(b);
+  ASSERT_EQ(connect_to.count(), 1);  // the first one only
+  EXPECT_EQ(connect_to.at(0).at(0).toString(), "alpha");
+  EXPECT_EQ(vm.robots().size(), 2u);
+  vm.selectRobot("beta");
+  ASSERT_EQ(connect_to.count(), 2);
+  EXPECT_EQ(vm.connectedRobotId(), "beta");
+  vm.onRobotGone("alpha");
+  ASSERT_EQ(vm.robots().size(), 1u);
+  EXPECT_EQ(vm.robots()[0].robot_id, "beta");
+}

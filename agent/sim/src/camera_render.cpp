@@ -129,7 +129,7 @@ std::optional<core::Pixel> projectWithOpenCv(const core::CameraIntrinsics& k, do
 }
 
 CameraRenderer::CameraRenderer(const core::CameraIntrinsics& k)
-    : width_(k.width_px), height_(k.height_px) {
+    : width_(k.width_px), height_(k.height_px), focal_px_(static_cast<float>(0.5 * (k.fx + k.fy))) {
   std::vector<cv::Point2f> pixels;
   pixels.reserve(static_cast<std::size_t>(width_) * height_);
   for (int v = 0; v < height_; ++v) {
@@ -413,13 +413,17 @@ void CameraRenderer::render(const Scene& scene, const std::vector<FloorMark>& ma
           const int tj = static_cast<int>(iy);
           float tone = ((ti + tj) & 1) ? 178.f : 150.f;
           tone += static_cast<float>(tileHash(ti, tj) % 11u) - 5.f;
-          const float dist = t_best * std::sqrt(dx * dx + dy * dy + dz * dz);
+          const float norm = std::sqrt(dx * dx + dy * dy + dz * dz);
+          const float dist = t_best * norm;
           const float far = std::clamp((dist - 5.f) / 10.f, 0.f, 1.f);
           tone = tone + (164.f - tone) * far;  // distant tiles blur into their mean
-          const bool grout =
-              ex < kGroutHalf || ex > 1.f - kGroutHalf || ey < kGroutHalf || ey > 1.f - kGroutHalf;
-          if (grout) {
-            tone = tone + (95.f - tone) * (1.f - 0.7f * far);
+          // Grout lines narrower than a pixel are drawn one pixel wide with their coverage as
+          // contrast (a cheap anti-aliasing: no moire on distant tiles).
+          const float px_m = dist / (focal_px_ * std::sqrt(std::max(-dz / norm, 1e-3f)));
+          const float half = std::min(std::max(kGroutHalf, 0.5f * px_m / kTileSize_m), 0.25f);
+          const float alpha = std::min(1.f, 2.f * kGroutHalf * kTileSize_m / px_m);
+          if (ex < half || ex > 1.f - half || ey < half || ey > 1.f - half) {
+            tone = tone + (95.f - tone) * alpha;
           }
           put(px, tone * 0.97f, tone, tone * 1.03f);
         } else if (kind == 2) {

@@ -51,6 +51,7 @@ class CameraRenderer {
   };
   int width_ = 0;
   int height_ = 0;
+  float focal_px_ = 500.f;
   std::vector<float> ray_x_;  ///< undistorted normalized x per pixel (row major)
   std::vector<float> ray_y_;
   std::vector<Tile> tiles_;

@@ -258,6 +258,25 @@ TEST(Camera, FramesAtThirtyHertzWithTheConfiguredJoints) {
   EXPECT_NEAR(sim.trueJoints().at("tilt") - 35.0, sim.noise().joint_offsets_deg.at("tilt"), 1e-12);
 }
 
+TEST(Camera, AFrameShowsTheWorldAtItsCaptureTimeNotWhenTaken) {
+  World w = emptyWorld(10.0);
+  w.obstacles.push_back(box(3.0, 0.5, 0.5, 0.5, 1.0));
+  Simulator sim(w, webot(), {});
+  Simulator twin(w, webot(), {});
+  for (Simulator* s : {&sim, &twin}) {
+    s->commandVelocity(0.4, 0.5);
+    s->step(1.0);  // frame 30 is captured at exactly 1.0 s
+  }
+  sim.step(0.02);  // moving on; the next capture is at 31 / 30 s
+  const auto f = sim.takeFrame();
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->frame_id, 30u);
+  EXPECT_DOUBLE_EQ(f->stamp_s, 1.0);
+  const cv::Mat at_capture = twin.renderNow();
+  EXPECT_EQ(cv::norm(f->bgr, at_capture, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(f->bgr, sim.renderNow(), cv::NORM_L1), 0.0);  // the robot has moved on
+}
+
 TEST(Camera, RenderingCanBeSwitchedOff) {
   SimOptions o;
   o.render_camera = false;

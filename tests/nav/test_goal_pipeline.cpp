@@ -121,6 +121,21 @@ TEST(GoalPipeline, NonFiniteInputIsRefusedWithoutCrashing) {
   EXPECT_EQ(rig.controller.status().state, NavState::idle);
   const VelocityCommand c = rig.cycle();
   EXPECT_EQ(c.v_mps, 0.0);
+  // Broken sensor data is ignored; navigation still works afterwards.
+  agent::LidarScan bad;
+  bad.stamp_s = nan;
+  rig.controller.onScan(bad);
+  bad.stamp_s = rig.simulator.time_s();
+  bad.angle_increment_rad = 0.01;
+  bad.ranges_m.assign(360, std::numeric_limits<float>::quiet_NaN());
+  rig.controller.onScan(bad);
+  agent::OdometrySample o;
+  o.stamp_s = rig.simulator.time_s();
+  o.pose.x_m = inf;
+  rig.controller.onOdometry(o);
+  EXPECT_TRUE(std::isfinite(rig.controller.pose().x_m));
+  ASSERT_TRUE(rig.controller.submitGoalOdom(2, {1.0, 0.0, 0.0}, true).accepted);
+  EXPECT_EQ(rig.runUntilDone(30.0), NavState::arrived);
 }
 
 TEST(GoalPipeline, HeadingIsKeptUnlessGiven) {

@@ -9,6 +9,7 @@
 #include <mrpt/nav/reactive/CRobot2NavInterface.h>
 #include <mrpt/poses/CPose2D.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -258,17 +259,26 @@ ReactiveNavigator::ReactiveNavigator(const core::RobotConfig& robot, const std::
   };
   mrpt::Clock::setActiveClock(mrpt::Clock::Simulated);
   mrpt::Clock::setSimulatedTime(toMrptTime(0.0));
+  // The cache is filled in a private directory, then renamed into place in one step, so
+  // that processes starting at the same time (ctest -j) never read a half-written grid.
+  const std::string private_dir = dir + ".tmp-" + std::to_string(::getpid()) + "-" +
+                                  std::to_string(std::hash<const void*>{}(this));
   try {
-    try {
-      build(dir);
-    } catch (const core::ConfigError&) {
-      throw;
-    } catch (const std::exception& first) {
-      // A cache written concurrently by another process: retry with a private directory.
-      spdlog::warn("navigator init failed with cache {} ({}); retrying uncached", dir,
-                   first.what());
-      build(dir + "-" + std::to_string(std::hash<const void*>{}(this)));
+    std::error_code ec;
+    if (std::filesystem::is_directory(dir, ec)) {
+      try {
+        build(dir);
+      } catch (const core::ConfigError&) {
+        throw;
+      } catch (const std::exception& first) {
+        spdlog::warn("navigator init failed with cache {} ({}); rebuilding", dir, first.what());
+        build(private_dir);
+      }
+    } else {
+      build(private_dir);
+      std::filesystem::rename(private_dir, dir, ec);  // fails harmlessly if another won
     }
+    std::filesystem::remove_all(private_dir, ec);
   } catch (const core::ConfigError&) {
     throw;
   } catch (const std::exception& e) {

@@ -31,9 +31,11 @@ TEST(Navigation, DoorwayArrivesWithIdealNoise) {
   expectArrived(trial("doorway"), 0.03);
 }
 
-// The block world's click is refused as on_obstacle by the shared core check (the lidar
-// sees the block on the beam toward the goal), so this drives to the floor goal directly.
-TEST(Navigation, BlockArrivesWithIdealNoiseGivenTheFloorGoal) {
+TEST(Navigation, BlockArrivesWithIdealNoise) {
+  expectArrived(trial("block"), 0.03);
+}
+
+TEST(Navigation, BlockArrivesGivenTheFloorGoalDirectly) {
   expectArrived(trial("block", false), 0.03);
 }
 

@@ -229,12 +229,14 @@ struct AgentService::Impl {
   /// One control iteration; `mutex` held.
   void iterate(double dt_sim) {
     // A goal that arrived is acted on in this very iteration: an immediate tick.
-    const bool tick_now = drainInbox();
+    bool tick_now = drainInbox();
     if (dt_sim > 0.0) {
       simulator.step(dt_sim);
     }
     const double t = simulator.time_s();
     readSensors(t);
+    // Rendering a frame takes a few milliseconds: take what arrived meanwhile too.
+    tick_now = drainInbox() || tick_now;
     if (tick_now || t >= next_nav_tick_s) {
       nav_cmd = controller.tick();
       next_nav_tick_s = t + kNavPeriodS;

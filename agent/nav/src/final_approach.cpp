@@ -55,8 +55,6 @@ bool approachIsClear(const core::Pose2D& pose, const core::Pose2D& goal,
   const core::Pose2D rel = core::compose(core::inverse(pose), goal);
   const double d = std::hypot(rel.x_m, rel.y_m);
   const double bearing = d > 1e-6 ? std::atan2(rel.y_m, rel.x_m) : 0.0;
-  const bool reverse = false;
-  (void)reverse;
   // Sample footprint poses (base frame) along the maneuver.
   std::vector<core::Pose2D> poses;
   double drive_yaw = 0.0;

@@ -1,3 +1,6 @@
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
 #include <iostream>
 
 #include "clickgo/core/robot_config.hpp"
@@ -13,6 +16,8 @@ int runAgentMain(int argc, const char* const* argv) {
     (args.exit_code == 0 ? std::cout : std::cerr) << args.message << '\n';
     return args.exit_code;
   }
+  // Stdout carries the JSON event lines: every library's human log goes to stderr.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("clickgo-agent"));
   transport::installShutdownHandlers();
   try {
     AgentService agent(*args.options, std::cout);

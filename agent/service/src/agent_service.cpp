@@ -182,6 +182,12 @@ struct AgentService::Impl {
     if (running.exchange(true)) {
       return;
     }
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      const nav::NavStatusInfo st = controller.status();
+      log.write(simulator.time_s(), "nav_state",
+                {{"state", nav::navStateName(st.state)}, {"reason", st.reason}, {"goal_id", 0}});
+    }
     control_thread = std::thread([this] { controlLoop(); });
     video_thread = std::thread([this] { videoLoop(); });
   }

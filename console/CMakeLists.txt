@@ -27,8 +27,9 @@ add_library(clickgo_console_lib STATIC
   src/mini_map.cpp
   src/gamepad_input.cpp
   src/main_window.cpp
-  src/console_app.cpp)
-set_target_properties(clickgo_console_lib PROPERTIES AUTOMOC ON)
+  src/console_app.cpp
+  console.qrc)
+set_target_properties(clickgo_console_lib PROPERTIES AUTOMOC ON AUTORCC ON)
 target_include_directories(clickgo_console_lib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(clickgo_console_lib

@@ -14,6 +14,11 @@
 #include "clickgo/console/main_window.hpp"
 #include "clickgo/console/view_model.hpp"
 
+// Resources of a static library are registered by hand (outside any namespace).
+static void initConsoleResources() {
+  Q_INIT_RESOURCE(console);
+}
+
 namespace clickgo::console {
 
 namespace {
@@ -43,6 +48,8 @@ int runConsole(int argc, char** argv) {
   QApplication app(argc, argv);  // removes Qt's own arguments (-platform, ...)
   QApplication::setOrganizationName("ClickGo");
   QApplication::setApplicationName("clickgo-console");
+  initConsoleResources();
+  QApplication::setWindowIcon(QIcon(":/clickgo/clickgo.png"));
   QFont font = QApplication::font();
   font.setPointSizeF(std::max(13.0, font.pointSizeF()));
   QApplication::setFont(font);

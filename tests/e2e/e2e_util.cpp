@@ -124,8 +124,12 @@ void JsonLogFollower::loop() {
   std::string partial;
   std::streamoff offset = 0;
   while (!stop_) {
-    std::ifstream in(path_, std::ios::binary);
+    std::ifstream in(path_, std::ios::binary | std::ios::ate);
     if (in) {
+      if (in.tellg() < offset) {
+        offset = 0;  // truncated: a new writer started over
+        partial.clear();
+      }
       in.seekg(offset);
       std::string chunk((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
       offset += static_cast<std::streamoff>(chunk.size());

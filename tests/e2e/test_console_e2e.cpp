@@ -155,6 +155,9 @@ TEST(ConsoleEndToEnd, ClickOnTheMarkArrivesKeysDriveKillStops) {
   char tmpl[] = "/tmp/clickgo-e2e-XXXXXX";
   const std::string tmp = ::mkdtemp(tmpl);
 
+  for (const char* old : {"/agent.jsonl", "/agent.stderr", "/console.stdout", "/console.stderr"}) {
+    ::unlink((kArt + old).c_str());  // logs of an earlier run
+  }
   Child agent({agentPath(), "--robot", robot_file, "--world", world_file, "--domain",
                std::to_string(domain), "--robot-id", robot_id, "--log-json"},
               kArt + "/agent.jsonl", kArt + "/agent.stderr");

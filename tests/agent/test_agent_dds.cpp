@@ -144,6 +144,23 @@ TEST_F(AgentDds, JoystickStreamDrivesAndStoppingItStopsWithin300ms) {
   EXPECT_EQ(agent_->snapshot().link, "up");  // the console is still there
 }
 
+TEST_F(AgentDds, JoystickCommandsAreLimitedByTheRobotFile) {
+  client_->startJoystick(3.0, 4.0, 20.0);  // plausible but far beyond the webot's limits
+  double max_v = 0.0, max_w = 0.0;
+  const double t0 = test::steadyNow();
+  while (test::steadyNow() - t0 < 2.0) {
+    const auto s = agent_->snapshot();
+    max_v = std::max(max_v, std::abs(s.commanded_v_mps));
+    max_w = std::max(max_w, std::abs(s.commanded_w_radps));
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  client_->stopJoystick();
+  EXPECT_GT(max_v, 0.1);
+  EXPECT_LE(max_v, description_.robot.max_speed_mps + 1e-9);
+  EXPECT_GT(max_w, 0.1);
+  EXPECT_LE(max_w, core::degToRad(description_.robot.max_turn_rate_dps) + 1e-9);
+}
+
 TEST_F(AgentDds, JoystickInputCancelsAClickGoal) {
   const std::uint64_t id = clickOn(*client_, {2.0, 0.0}, 21);
   ASSERT_TRUE(waitState(*client_, "navigating", 5.0, id));

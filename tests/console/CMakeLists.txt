@@ -1,4 +1,7 @@
 # Console tests: pure helpers, the view-model and real Qt widgets on the offscreen platform.
+if(NOT TARGET clickgo_console_lib)
+  return()  # -DCLICKGO_BUILD_CONSOLE=OFF
+endif()
 find_package(Qt5 5.15 REQUIRED COMPONENTS Test)
 add_executable(test_console
   console_test_util.hpp

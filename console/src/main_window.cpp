@@ -216,10 +216,10 @@ bool MainWindow::handleKey(int key, bool press, bool auto_repeat) {
       model_->toggleMode();
       return true;
     case Qt::Key_PageUp:
-      model_->tilt(-5.0);  // look up
+      model_->lookDown(-1);
       return true;
     case Qt::Key_PageDown:
-      model_->tilt(+5.0);
+      model_->lookDown(+1);
       return true;
     default:
       return false;

@@ -421,6 +421,21 @@ void ConsoleViewModel::toggleMode() {
   setMode(mode_ == Mode::click ? Mode::joystick : Mode::click);
 }
 
+void ConsoleViewModel::lookDown(int steps) {
+  double sign = 1.0;
+  if (has_robot_) {
+    // Which way of the joint lowers the optical axis (its z in the base frame)?
+    core::JointValues j = joints_cmd_.empty() ? robot_.robot.joints_deg : joints_cmd_;
+    if (j.count("tilt") != 0) {
+      const double z0 = rig_.baseToOptical(j).linear().col(2).z();
+      j["tilt"] += 1.0;
+      const double z1 = rig_.baseToOptical(j).linear().col(2).z();
+      sign = z1 < z0 ? 1.0 : -1.0;
+    }
+  }
+  tilt(sign * steps * options_.tilt_step_deg);
+}
+
 void ConsoleViewModel::tilt(double delta_deg) {
   if (joints_cmd_.empty() && has_robot_) {
     joints_cmd_ = robot_.robot.joints_deg;

@@ -236,3 +236,23 @@ TEST(ViewModel, ConnectsToTheFirstRobotDiscoveredAndSwitchesOnPick) {
   ASSERT_EQ(vm.robots().size(), 1u);
   EXPECT_EQ(vm.robots()[0].robot_id, "beta");
 }
+
+TEST(ViewModel, LookDownFollowsEachRobotsTiltSign) {
+  // Webot: + tilt looks down. Rover: + tilt looks up. Page Down must look down on both.
+  for (const char* name : {"webot", "rover"}) {
+    double t = 5.0;
+    ConsoleViewModel vm([&t] { return t; });
+    transport::RobotDescription d;
+    d.robot =
+        core::loadRobotConfig(std::string(CLICKGO_TEST_RESOURCE_DIR) + "/robots/" + name + ".yaml");
+    vm.onRobotDescription(d);
+    QSignalSpy ctl(&vm, &ConsoleViewModel::controlCommand);
+    vm.lookDown(+1);
+    ASSERT_EQ(ctl.count(), 1) << name;
+    const auto joints = ctl.at(0).at(0).value<transport::CmdControl>().joints_deg;
+    const auto rig = d.robot.rig();
+    const double z_before = rig.baseToOptical(d.robot.joints_deg).linear().col(2).z();
+    const double z_after = rig.baseToOptical(joints).linear().col(2).z();
+    EXPECT_LT(z_after, z_before) << name << ": the optical axis must point lower";
+  }
+}

@@ -136,7 +136,11 @@ class ConsoleViewModel : public QObject {
   void cancelGoal();
   void setMode(Mode m);
   void toggleMode();
+  /// @brief Changes the "tilt" joint by delta_deg (raw joint sign), within its limits.
   void tilt(double delta_deg);
+  /// @brief Tilts the camera down (steps > 0) or up (steps < 0) by tilt_step_deg each,
+  /// whatever the sign convention of the robot's tilt joint.
+  void lookDown(int steps);
   void selectRobot(const QString& robot_id);
   /// @brief Called by the video widget once a frame has been painted (latency figure).
   void framePainted(std::uint64_t frame_id);

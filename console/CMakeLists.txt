@@ -13,12 +13,14 @@ set(CLICKGO_CONSOLE_HEADERS
   include/clickgo/console/mini_map.hpp
   include/clickgo/console/gamepad_input.hpp
   include/clickgo/console/main_window.hpp
-  include/clickgo/console/console_app.hpp)
+  include/clickgo/console/console_app.hpp
+  include/clickgo/console/status_text.hpp)
 
 add_library(clickgo_console_lib STATIC
   ${CLICKGO_CONSOLE_HEADERS}
   src/frame_geometry.cpp
   src/clock_sync.cpp
+  src/status_text.cpp
   src/drive_input.cpp
   src/view_model.cpp
   src/view_model_overlays.cpp

@@ -14,6 +14,7 @@
 #include <cmath>
 
 #include "clickgo/console/mini_map.hpp"
+#include "clickgo/console/status_text.hpp"
 #include "clickgo/console/video_view.hpp"
 #include "clickgo/console/view_model.hpp"
 
@@ -257,7 +258,8 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
 QString MainWindow::linkText() const {
   switch (model_->linkState()) {
     case LinkState::up:
-      return tr("Link: <b>up</b>, round trip %1 ms").arg(model_->rttS() * 1000.0, 0, 'f', 0);
+      return tr("Link: <b>up</b>, round trip %1")
+          .arg(formatMilliseconds(model_->rttS()).toHtmlEscaped());
     case LinkState::lost:
       return tr("Link: <b><font color='#b00000'>LOST</font></b>");
     case LinkState::waiting:
@@ -275,7 +277,7 @@ QString MainWindow::videoText() const {
   const auto lat = model_->videoLatencyS();
   return tr("Video: %1 frames/s, delay %2")
       .arg(model_->videoRateHz(), 0, 'f', 0)
-      .arg(lat ? tr("%1 ms").arg(*lat * 1000.0, 0, 'f', 0) : tr("(clock not synced yet)"));
+      .arg(lat ? formatMilliseconds(*lat).toHtmlEscaped() : tr("(clock not synced yet)"));
 }
 
 QString MainWindow::navText() const {

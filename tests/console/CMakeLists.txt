@@ -9,6 +9,7 @@ add_executable(test_console
   test_frame_geometry.cpp
   test_clock_sync.cpp
   test_drive_input.cpp
+  test_status_text.cpp
   test_view_model.cpp
   test_widgets.cpp)
 target_link_libraries(test_console PRIVATE clickgo_console_lib Qt5::Test GTest::gtest

@@ -210,3 +210,13 @@ TEST(MainWindow, LosingFocusWhileDrivingSendsTheZeroCommand) {
   EXPECT_DOUBLE_EQ(z.v_mps, 0.0);
   EXPECT_FALSE(z.deadman);
 }
+
+TEST(MainWindow, StatusShowsASubMillisecondRoundTrip) {
+  Rig r;
+  MainWindow w(&r.vm);
+  r.vm.onHeartbeat(true, 0.00035, 0.0);  // loopback: 0.35 ms
+  EXPECT_TRUE(w.linkText().contains("round trip 0.4 ms")) << w.linkText().toStdString();
+  r.vm.onHeartbeat(true, 0.00002, 0.0);
+  // "<" is escaped for the rich-text label, so it shows instead of starting a tag.
+  EXPECT_TRUE(w.linkText().contains("round trip &lt; 0.1 ms")) << w.linkText().toStdString();
+}

@@ -1,0 +1,18 @@
+#pragma once
+/// @file status_text.hpp
+/// @brief Pure formatting of the status panel's figures (no widgets, tested alone).
+
+#include <QString>
+
+namespace clickgo::console {
+
+/// @brief A short duration for the status panel, given in seconds.
+///
+/// Sub-millisecond values do not read "0 ms", which looks broken on a fast link:
+/// - below 0.1 ms (and negative values, which come from clock-offset noise): "< 0.1 ms";
+/// - below 10 ms: one decimal, "0.4 ms", "9.5 ms";
+/// - from 10 ms: whole milliseconds, "18 ms", "1250 ms";
+/// - not a number or infinite: "—".
+QString formatMilliseconds(double seconds);
+
+}  // namespace clickgo::console

@@ -3,7 +3,9 @@
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "clickgo/console/view_model.hpp"
 
@@ -22,6 +24,82 @@ QPolygonF toPolygon(const FrameLayout& l, const std::vector<core::Pixel>& pts) {
     poly << toWidget(l, p);
   }
   return poly;
+}
+
+const QColor kAcceptGreen(0, 220, 90);
+const QColor kRefuseRed(255, 60, 60);
+
+/// A line drawn three times: a dark halo, a white halo, then the colour. It stays readable
+/// on a dark, a light or a coloured floor (a red mark under a green line, for instance).
+void drawHaloLine(QPainter& p, const QPolygonF& line, const QColor& colour, double width,
+                  bool closed = false) {
+  p.setBrush(Qt::NoBrush);
+  const std::pair<QColor, double> passes[] = {
+      {QColor(0, 0, 0), width + 8.0}, {QColor(255, 255, 255), width + 4.0}, {colour, width}};
+  for (const auto& [c, w] : passes) {
+    p.setPen(QPen(c, w, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
+    closed ? p.drawPolygon(line) : p.drawPolyline(line);
+  }
+}
+
+/// A tick (accepted) or a cross (refused) of half-size r centred at `at`, with halos.
+void drawSymbol(QPainter& p, const QPointF& at, double r, bool ok) {
+  const QColor c = ok ? kAcceptGreen : kRefuseRed;
+  if (ok) {
+    const QPolygonF tick(
+        {at + QPointF(-r, 0.0), at + QPointF(-0.3 * r, 0.7 * r), at + QPointF(r, -0.8 * r)});
+    drawHaloLine(p, tick, c, std::max(4.0, 0.35 * r));
+  } else {
+    const double w = std::max(4.0, 0.3 * r);
+    drawHaloLine(p, QPolygonF(QVector<QPointF>{at + QPointF(-r, -r), at + QPointF(r, r)}), c, w);
+    drawHaloLine(p, QPolygonF(QVector<QPointF>{at + QPointF(-r, r), at + QPointF(r, -r)}), c, w);
+  }
+}
+
+/// The footprint preview. Accepted: a light fill that only brightens the floor (a coloured
+/// fill mixed with a red floor mark turned brown), a thick solid green outline with dark and
+/// white halos, and a tick in the middle. Refused: hatched, a dashed red outline on a dark
+/// rim, and a cross in the middle. So shape, line style and symbol tell them apart, not
+/// colour alone.
+void drawPreview(QPainter& p, const QPolygonF& poly, bool ok) {
+  if (poly.size() < 3) {
+    return;
+  }
+  p.setPen(Qt::NoPen);
+  p.setBrush(ok ? QBrush(QColor(235, 255, 240, 70))
+                : QBrush(QColor(kRefuseRed.red(), kRefuseRed.green(), kRefuseRed.blue(), 90),
+                         Qt::BDiagPattern));
+  p.drawPolygon(poly);
+  if (ok) {
+    drawHaloLine(p, poly, kAcceptGreen, 4.0, true);
+  } else {
+    p.setBrush(Qt::NoBrush);
+    p.setPen(QPen(Qt::black, 8, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
+    p.drawPolygon(poly);
+    p.setPen(QPen(kRefuseRed, 4, Qt::DashLine, Qt::FlatCap, Qt::RoundJoin));
+    p.drawPolygon(poly);
+  }
+  const QRectF box = poly.boundingRect();
+  QPointF centre(0.0, 0.0);
+  for (const QPointF& q : poly) {
+    centre += q;
+  }
+  centre /= poly.size();
+  const double r = std::clamp(0.22 * std::min(box.width(), box.height()), 7.0, 26.0);
+  drawSymbol(p, centre, r, ok);
+}
+
+/// The keyboard floor cursor: a ring with a centre dot, dark and white halos.
+void drawKeyboardCursor(QPainter& p, const QPointF& at) {
+  p.setBrush(Qt::NoBrush);
+  for (const auto& [c, w] :
+       {std::pair{QColor(0, 0, 0), 8.0}, std::pair{QColor(255, 255, 255), 4.0}}) {
+    p.setPen(QPen(c, w));
+    p.drawEllipse(at, 14.0, 14.0);
+  }
+  p.setPen(QPen(Qt::black, 2));
+  p.setBrush(Qt::white);
+  p.drawEllipse(at, 4.0, 4.0);
 }
 
 /// Text in a dark rounded box, readable over any video.
@@ -132,40 +210,29 @@ void VideoView::paintEvent(QPaintEvent*) {
       p.setPen(QPen(QColor(255, 215, 0), 4, Qt::SolidLine, Qt::RoundCap));
       p.drawPolyline(toPolygon(l, piece));
     }
-    // Hover footprint: green solid + tick when accepted; red dashed, hatched + cross and the
-    // reason when refused (never colour alone).
+    // Hover preview (see drawPreview): never colour alone.
     if (o.hover_active) {
-      const QColor c = o.hover_ok ? QColor(0, 220, 90) : QColor(255, 60, 60);
+      const QColor c = o.hover_ok ? kAcceptGreen : kRefuseRed;
       for (const auto& piece : o.hover_footprint) {
-        const QPolygonF poly = toPolygon(l, piece);
-        p.setPen(Qt::NoPen);
-        p.setBrush(QBrush(QColor(c.red(), c.green(), c.blue(), 80),
-                          o.hover_ok ? Qt::SolidPattern : Qt::BDiagPattern));
-        p.drawPolygon(poly);
-        p.setBrush(Qt::NoBrush);
-        p.setPen(QPen(Qt::black, 6));
-        p.drawPolygon(poly);
-        p.setPen(QPen(c, 3, o.hover_ok ? Qt::SolidLine : Qt::DashLine));
-        p.drawPolygon(poly);
+        drawPreview(p, toPolygon(l, piece), o.hover_ok);
       }
       for (const auto& piece : o.drag_arrow) {
-        p.setPen(QPen(QColor(0, 220, 90), 4, Qt::SolidLine, Qt::RoundCap));
-        p.drawPolyline(toPolygon(l, piece));
+        drawHaloLine(p, toPolygon(l, piece), kAcceptGreen, 4.0);
       }
       const QPointF at = toWidget(l, o.hover_pixel);
       if (!o.hover_ok && o.hover_footprint.empty()) {
-        // Nothing to place on the floor there: a cross where the pointer is.
-        for (const int width : {7, 4}) {
-          p.setPen(QPen(width == 7 ? QColor(Qt::black) : c, width, Qt::SolidLine, Qt::RoundCap));
-          p.drawLine(at + QPointF(-10, -10), at + QPointF(10, 10));
-          p.drawLine(at + QPointF(-10, 10), at + QPointF(10, -10));
-        }
+        drawSymbol(p, at, 10.0, false);  // nothing to place on the floor there: a cross
+      }
+      if (o.keyboard_cursor) {
+        drawKeyboardCursor(p, at);
       }
       QString text = QString::fromStdString(o.hover_text);
       if (o.hover_ok) {
-        const auto& hit = model_->hover().hit;
-        text = QStringLiteral("\u2714 ") +
-               tr("Click to drive here (%1 m)").arg(hit.point_m.norm(), 0, 'f', 1);
+        const double dist_m = model_->hover().hit.point_m.norm();
+        text =
+            QStringLiteral("\u2714 ") + (o.keyboard_cursor ? tr("Press Enter to drive here (%1 m)")
+                                                           : tr("Click to drive here (%1 m)"))
+                                            .arg(dist_m, 0, 'f', 1);
       } else {
         text = QStringLiteral("\u2716 ") + text;
       }

@@ -8,6 +8,7 @@
 #include <QSignalSpy>
 #include <QTest>
 #include <cmath>
+#include <cstdlib>
 
 #include "clickgo/console/main_window.hpp"
 #include "clickgo/console/video_view.hpp"
@@ -122,6 +123,59 @@ TEST(VideoView, HoverShowsGreenOrRedFootprintWithTheReason) {
   QEvent leave(QEvent::Leave);
   QApplication::sendEvent(&view, &leave);
   EXPECT_FALSE(r.vm.hover().active);
+}
+
+TEST(VideoView, AcceptedPreviewStaysGreenOnARedFloorMark) {
+  // A red floor mark under the accepted footprint: a half-transparent green fill mixed with
+  // it into brown. The preview must keep a pure green outline, show a tick, and not darken
+  // the floor inside.
+  Rig r;
+  auto f = test::makeFrame(r.robot, 2, r.t_s);
+  const QColor floor(220, 30, 30);
+  f.image.fill(floor);
+  r.vm.onFrame(f);
+  VideoView view(&r.vm);
+  view.resize(640, 480);  // scale 1
+  view.show();
+  const core::Pixel at = r.pixelOf(1.5, 0.0);
+  sendMouse(&view, QEvent::MouseMove,
+            QPoint(static_cast<int>(std::lround(at.u)), static_cast<int>(std::lround(at.v))));
+  ASSERT_TRUE(r.vm.videoOverlays().hover_ok);
+  const QImage img = view.grab().toImage().convertToFormat(QImage::Format_RGB32);
+  if (const char* dir = std::getenv("CLICKGO_TEST_SNAPSHOT_DIR")) {
+    img.save(QString(dir) + "/preview_on_red.png");
+  }
+  EXPECT_GT(countColour(img, qRgb(0, 220, 90)), 200);     // the outline's core
+  EXPECT_GT(countColour(img, qRgb(255, 255, 255)), 100);  // its white halo
+
+  const auto fp = r.vm.videoOverlays().hover_footprint;
+  ASSERT_EQ(fp.size(), 1u);
+  QPolygonF poly;
+  QPointF centre;
+  for (const auto& p : fp[0]) {
+    poly << QPointF(p.u + 0.5, p.v + 0.5);
+    centre += QPointF(p.u + 0.5, p.v + 0.5);
+  }
+  centre /= poly.size();
+  int inside = 0, darker = 0, tick_green = 0;
+  for (int y = 0; y < img.height(); ++y) {
+    for (int x = 0; x < img.width(); ++x) {
+      const QPointF q(x + 0.5, y + 0.5);
+      if (!poly.containsPoint(q, Qt::OddEvenFill)) {
+        continue;
+      }
+      const QColor c(img.pixel(x, y));
+      ++inside;
+      // Brown is the red floor darkened and yellowed: less red than the floor, more green
+      // than blue, not one of the pure overlay colours.
+      darker += (c.red() < floor.red() - 25 && c.red() > 60 && c.green() > c.blue() + 8) ? 1 : 0;
+      const double d = std::hypot(q.x() - centre.x(), q.y() - centre.y());
+      tick_green += (d < 30.0 && (img.pixel(x, y) & 0xffffff) == (qRgb(0, 220, 90) & 0xffffff));
+    }
+  }
+  ASSERT_GT(inside, 500);
+  EXPECT_LT(darker, inside / 20) << darker << " of " << inside << " pixels turned brown";
+  EXPECT_GT(tick_green, 30) << "no tick in the footprint";
 }
 
 TEST(VideoView, LostLinkShowsTheBanner) {

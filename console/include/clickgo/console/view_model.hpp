@@ -53,6 +53,7 @@ struct VideoOverlays {
   std::string hover_text;  ///< "Click to drive here" or the refusal in words
   core::Pixel hover_pixel;
   bool hover_active = false;
+  bool keyboard_cursor = false;  ///< the preview is the keyboard floor cursor's
   core::PixelPolylines goal_footprint;
   core::PixelPolylines goal_arrow;   ///< shaft and head of the final heading
   core::PixelPolylines drag_arrow;   ///< heading being set by a drag

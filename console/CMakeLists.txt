@@ -24,6 +24,7 @@ add_library(clickgo_console_lib STATIC
   src/drive_input.cpp
   src/view_model.cpp
   src/view_model_overlays.cpp
+  src/view_model_cursor.cpp
   src/dds_bridge.cpp
   src/video_view.cpp
   src/mini_map.cpp

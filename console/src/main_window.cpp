@@ -107,7 +107,8 @@ MainWindow::MainWindow(ConsoleViewModel* model, QWidget* parent)
 
   auto* help = new QLabel(
       tr("<b>Keys</b>: arrows or W A S D drive while held · Space stop · Esc cancel goal · "
-         "Tab click / joystick · Page Up / Down camera"),
+         "Tab click / joystick · Page Up / Down camera · <b>Shift + arrows</b> floor cursor, "
+         "<b>Enter</b> drive there"),
       side);
   help->setWordWrap(true);
   col->addWidget(help);
@@ -153,6 +154,9 @@ void MainWindow::restoreSettings() {
   if (s.value("console/mode").toString() == "joystick") {
     model_->setMode(Mode::joystick);
   }
+  if (model_->connectedRobotId().isEmpty()) {  // --robot-id wins
+    model_->setPreferredRobot(s.value("console/last_robot").toString());
+  }
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
@@ -173,7 +177,23 @@ void MainWindow::changeEvent(QEvent* event) {
   QMainWindow::changeEvent(event);
 }
 
-bool MainWindow::handleKey(int key, bool press, bool auto_repeat) {
+bool MainWindow::handleKey(int key, bool press, bool auto_repeat, Qt::KeyboardModifiers modifiers) {
+  const bool arrow =
+      key == Qt::Key_Up || key == Qt::Key_Down || key == Qt::Key_Left || key == Qt::Key_Right;
+  if (arrow && press && (modifiers & Qt::ShiftModifier)) {
+    // Keyboard click-to-go: Shift + arrows move the floor cursor (auto-repeat moves it on).
+    // Releases go on below, so an arrow held for driving before Shift still stops.
+    const int ahead = key == Qt::Key_Up ? 1 : key == Qt::Key_Down ? -1 : 0;
+    const int left = key == Qt::Key_Left ? 1 : key == Qt::Key_Right ? -1 : 0;
+    model_->moveFloorCursor(ahead, left);
+    return true;
+  }
+  if (key == Qt::Key_Return || key == Qt::Key_Enter) {
+    if (press && !auto_repeat) {
+      model_->sendFloorCursorGoal();
+    }
+    return true;
+  }
   std::optional<DriveKey> drive;
   switch (key) {
     case Qt::Key_Up:
@@ -210,7 +230,7 @@ bool MainWindow::handleKey(int key, bool press, bool auto_repeat) {
       model_->stop();
       return true;
     case Qt::Key_Escape:
-      model_->cancelGoal();
+      model_->escape();  // removes the floor cursor and cancels the goal
       return true;
     case Qt::Key_Tab:
     case Qt::Key_Backtab:
@@ -249,7 +269,8 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
     }
     return QMainWindow::eventFilter(watched, event);
   }
-  if (handleKey(ke->key(), event->type() == QEvent::KeyPress, ke->isAutoRepeat())) {
+  if (handleKey(ke->key(), event->type() == QEvent::KeyPress, ke->isAutoRepeat(),
+                ke->modifiers())) {
     return true;
   }
   return QMainWindow::eventFilter(watched, event);

@@ -148,8 +148,10 @@ void ConsoleViewModel::onFrame(const ShownFrame& f) {
   if (joints_cmd_.empty()) {
     joints_cmd_ = f.meta.joints_deg;
   }
-  if (hover_.active) {
-    hoverAt(hover_.pixel);  // re-check on the new frame
+  if (cursor_m_) {
+    refreshCursorHover();  // the cursor stays on the floor; its pixel follows the camera
+  } else if (hover_.active) {
+    checkHover(hover_.pixel);  // re-check on the new frame
   }
   emit changed();
 }
@@ -200,10 +202,33 @@ void ConsoleViewModel::onRobotAnnounced(const transport::RobotAnnouncement& a) {
   } else {
     *it = a;
   }
-  if (robot_id_.isEmpty()) {
-    selectRobot(QString::fromStdString(a.robot_id));  // first robot discovered
-  }
+  autoSelectRobot();
   emit changed();
+}
+
+void ConsoleViewModel::setPreferredRobot(const QString& robot_id) {
+  preferred_robot_ = robot_id;
+  preferred_until_s_ = robot_id.isEmpty() ? -1.0 : clock_() + options_.preferred_robot_wait_s;
+  autoSelectRobot();
+}
+
+void ConsoleViewModel::autoSelectRobot() {
+  if (!robot_id_.isEmpty() || robots_.empty()) {
+    return;  // chosen already (--robot-id, the picker, or earlier), or nothing to choose
+  }
+  if (!preferred_robot_.isEmpty()) {
+    const std::string preferred = preferred_robot_.toStdString();
+    for (const auto& r : robots_) {
+      if (r.robot_id == preferred) {
+        selectRobot(preferred_robot_);  // the robot used last time
+        return;
+      }
+    }
+    if (clock_() < preferred_until_s_) {
+      return;  // it may still be announced: wait a little
+    }
+  }
+  selectRobot(QString::fromStdString(robots_.front().robot_id));  // first discovered (SPEC §4)
 }
 
 void ConsoleViewModel::onRobotGone(const QString& robot_id) {
@@ -409,6 +434,10 @@ void ConsoleViewModel::setMode(Mode m) {
     return;
   }
   mode_ = m;
+  if (m == Mode::joystick && cursor_m_) {
+    cursor_m_.reset();  // the floor cursor belongs to click mode
+    hover_.active = false;
+  }
   if (m == Mode::click && drive_.active()) {
     drive_.releaseAll();
     tick();
@@ -473,6 +502,7 @@ void ConsoleViewModel::tick() {
   if (auto c = drive_.update(clock_())) {
     sendDrive(*c);
   }
+  autoSelectRobot();  // the wait for the last robot used may be over
   const LinkState link = linkState();
   const bool vlost = videoLost();
   if (link != last_link_state_ || vlost != last_video_lost_) {

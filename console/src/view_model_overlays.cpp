@@ -95,6 +95,11 @@ std::optional<double> ConsoleViewModel::defaultHeadingInShownFrame() const {
 }
 
 void ConsoleViewModel::hoverAt(const core::Pixel& frame_px) {
+  cursor_m_.reset();  // the pointer takes the preview over from the keyboard cursor
+  checkHover(frame_px);
+}
+
+void ConsoleViewModel::checkHover(const core::Pixel& frame_px) {
   hover_.active = true;
   hover_.pixel = frame_px;
   const auto proj = shownProjector();
@@ -112,7 +117,7 @@ void ConsoleViewModel::hoverAt(const core::Pixel& frame_px) {
 }
 
 void ConsoleViewModel::clearHover() {
-  if (hover_.active && !pressing_) {
+  if (hover_.active && !pressing_ && !cursor_m_) {
     hover_.active = false;
     emit changed();
   }
@@ -183,6 +188,7 @@ VideoOverlays ConsoleViewModel::videoOverlays() const {
   // The hover preview.
   if (hover_.active) {
     o.hover_active = true;
+    o.keyboard_cursor = cursor_m_.has_value();
     o.hover_pixel = hover_.pixel;
     o.hover_ok = hover_.hit.ok();
     o.hover_text = o.hover_ok ? "Click to drive here"

@@ -256,3 +256,202 @@ TEST(ViewModel, LookDownFollowsEachRobotsTiltSign) {
     EXPECT_LT(z_after, z_before) << name << ": the optical axis must point lower";
   }
 }
+
+TEST(ViewModel, KeyboardFloorCursorMovesOnTheFloorAndEnterSendsTheGoal) {
+  Rig r;
+  QSignalSpy goals(&r.vm, &ConsoleViewModel::goalCommand);
+  EXPECT_FALSE(r.vm.floorCursor());
+  // Enter alone only shows the cursor: it never sends the robot anywhere by itself.
+  EXPECT_FALSE(r.vm.sendFloorCursorGoal());
+  ASSERT_TRUE(r.vm.floorCursor());
+  EXPECT_EQ(goals.count(), 0);
+  EXPECT_NEAR(r.vm.floorCursor()->x(), 1.5, 1e-9);  // starts 1.5 m ahead
+  EXPECT_NEAR(r.vm.floorCursor()->y(), 0.0, 1e-9);
+  EXPECT_TRUE(r.vm.videoOverlays().keyboard_cursor);
+  EXPECT_TRUE(r.vm.videoOverlays().hover_ok);
+  // 5 steps ahead, 3 to the right: 10 cm each, on the floor.
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_TRUE(r.vm.moveFloorCursor(1, 0));
+  }
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_TRUE(r.vm.moveFloorCursor(0, -1));
+  }
+  EXPECT_NEAR(r.vm.floorCursor()->x(), 2.0, 1e-9);
+  EXPECT_NEAR(r.vm.floorCursor()->y(), -0.3, 1e-9);
+  // The preview is the footprint at the cursor, checked like a hover.
+  EXPECT_NEAR(r.vm.hover().hit.point_m.x(), 2.0, 1e-6);
+  EXPECT_NEAR(r.vm.hover().hit.point_m.y(), -0.3, 1e-6);
+  EXPECT_TRUE(r.vm.sendFloorCursorGoal());
+  ASSERT_EQ(goals.count(), 1);
+  const auto g = goals.at(0).at(0).value<transport::CmdGoal>();
+  const core::Pixel px = r.pixelOf(2.0, -0.3);  // what a mouse click there would send
+  EXPECT_NEAR(g.u_px, px.u, 1e-6);
+  EXPECT_NEAR(g.v_px, px.v, 1e-6);
+  EXPECT_EQ(g.frame_id, r.vm.frame().meta.frame_id);
+  EXPECT_FALSE(g.has_heading);
+  EXPECT_TRUE(r.vm.lastNotice().contains("Goal sent: 2.0 m ahead, 0.3 m to the right"));
+  EXPECT_FALSE(r.vm.floorCursor());  // done: the goal is drawn instead
+  EXPECT_FALSE(r.vm.hover().active);
+}
+
+TEST(ViewModel, KeyboardFloorCursorIsRefusedLikeAClick) {
+  Rig r;
+  r.vm.onScan(r.wallScan(2.0));
+  QSignalSpy goals(&r.vm, &ConsoleViewModel::goalCommand);
+  ASSERT_TRUE(r.vm.moveFloorCursor(0, 0));
+  for (int i = 0; i < 15; ++i) {  // 1.5 m -> 3.0 m: behind the wall
+    ASSERT_TRUE(r.vm.moveFloorCursor(1, 0)) << i;
+  }
+  EXPECT_EQ(r.vm.hover().hit.refusal, core::Refusal::on_obstacle);
+  EXPECT_FALSE(r.vm.videoOverlays().hover_ok);
+  EXPECT_FALSE(r.vm.sendFloorCursorGoal());
+  EXPECT_EQ(goals.count(), 0);
+  EXPECT_TRUE(r.vm.lastNotice().contains("Not sent"));
+  EXPECT_TRUE(r.vm.floorCursor());  // stays, to be moved back
+  // With the link lost, Enter is refused like a click on a frozen picture.
+  for (int i = 0; i < 15; ++i) {
+    r.vm.moveFloorCursor(-1, 0);
+  }
+  r.t_s += 3.0;
+  EXPECT_FALSE(r.vm.sendFloorCursorGoal());
+  EXPECT_TRUE(r.vm.lastNotice().contains("ignored"));
+  EXPECT_EQ(goals.count(), 0);
+}
+
+TEST(ViewModel, KeyboardFloorCursorStaysInThePictureAndInRange) {
+  Rig r;
+  ASSERT_TRUE(r.vm.moveFloorCursor(0, 0));
+  // Backwards: the floor soon leaves the bottom of the picture; the cursor stops there.
+  int back = 0;
+  while (r.vm.moveFloorCursor(-1, 0) && back < 100) {
+    ++back;
+  }
+  EXPECT_LT(back, 15);
+  EXPECT_TRUE(r.vm.lastNotice().contains("edge of the picture"));
+  const auto near_px = r.projector().floorToPixel(*r.vm.floorCursor());
+  ASSERT_TRUE(near_px.ok());
+  EXPECT_LE(near_px.pixel.v, r.robot.camera.height_px - 1.0);
+  // Ahead: it stops one metre beyond the click range, where the preview says "Too far".
+  int ahead = 0;
+  while (r.vm.moveFloorCursor(1, 0) && ahead < 1000) {
+    ++ahead;
+  }
+  EXPECT_LE(r.vm.floorCursor()->norm(), r.robot.max_range_m + 1.0 + 1e-9);
+  EXPECT_GT(r.vm.floorCursor()->norm(), r.robot.max_range_m);
+  EXPECT_EQ(r.vm.hover().hit.refusal, core::Refusal::beyond_range);
+  // Sideways (back at 2 m) it stops at the picture's edge.
+  while (r.vm.floorCursor()->x() > 2.0 + 1e-6) {
+    ASSERT_TRUE(r.vm.moveFloorCursor(-1, 0));
+  }
+  int side = 0;
+  while (r.vm.moveFloorCursor(0, 1) && side < 1000) {
+    ++side;
+  }
+  EXPECT_LT(side, 1000);
+  EXPECT_TRUE(r.vm.lastNotice().contains("edge of the picture"));
+}
+
+TEST(ViewModel, KeyboardFloorCursorBelongsToClickMode) {
+  Rig r;
+  QSignalSpy ctl(&r.vm, &ConsoleViewModel::controlCommand);
+  r.vm.setMode(Mode::joystick);
+  ASSERT_TRUE(r.vm.moveFloorCursor(0, 0));  // Shift + arrow goes back to click mode
+  EXPECT_EQ(r.vm.mode(), Mode::click);
+  r.vm.keyPressed(DriveKey::forward);  // driving keys still drive, and remove the cursor
+  EXPECT_EQ(r.vm.mode(), Mode::joystick);
+  EXPECT_FALSE(r.vm.floorCursor());
+  r.vm.keyReleased(DriveKey::forward);
+  // The mouse takes the preview over.
+  ASSERT_TRUE(r.vm.moveFloorCursor(0, 0));
+  r.vm.hoverAt(r.pixelOf(2.5, 0.5));
+  EXPECT_FALSE(r.vm.floorCursor());
+  EXPECT_FALSE(r.vm.videoOverlays().keyboard_cursor);
+  // Esc removes the cursor and, as SPEC §4 says, cancels the goal.
+  ASSERT_TRUE(r.vm.moveFloorCursor(0, 0));
+  ctl.clear();
+  r.vm.escape();
+  EXPECT_FALSE(r.vm.floorCursor());
+  ASSERT_EQ(ctl.count(), 1);
+  EXPECT_EQ(ctl.at(0).at(0).value<transport::CmdControl>().command,
+            transport::CmdControl::Command::cancel);
+  EXPECT_TRUE(r.vm.lastNotice().contains("Floor cursor removed"));
+}
+
+TEST(ViewModel, KeyboardFloorCursorFollowsTheCameraTilt) {
+  // The cursor is a floor point: when the camera tilts, its pixel moves, the point does not.
+  Rig r;
+  ASSERT_TRUE(r.vm.moveFloorCursor(0, 0));
+  const core::Pixel before = r.vm.hover().pixel;
+  auto f = test::makeFrame(r.robot, 2, r.t_s);
+  f.meta.joints_deg["tilt"] += 5.0;
+  r.vm.onFrame(f);
+  ASSERT_TRUE(r.vm.floorCursor());
+  EXPECT_GT(std::abs(r.vm.hover().pixel.v - before.v), 5.0);
+  EXPECT_NEAR(r.vm.hover().hit.point_m.x(), 1.5, 1e-6);
+}
+
+TEST(ViewModel, PrefersTheLastRobotWhenItIsAnnouncedSoon) {
+  double t = 10.0;
+  ConsoleViewModel vm([&t] { return t; });
+  QSignalSpy connect_to(&vm, &ConsoleViewModel::connectRobot);
+  vm.setPreferredRobot("beta");
+  transport::RobotAnnouncement a;
+  a.robot_id = "alpha";
+  vm.onRobotAnnounced(a);
+  t += 1.0;
+  vm.tick();
+  EXPECT_EQ(connect_to.count(), 0);  // waiting for beta
+  a.robot_id = "beta";
+  t += 0.5;
+  vm.onRobotAnnounced(a);
+  ASSERT_EQ(connect_to.count(), 1);
+  EXPECT_EQ(connect_to.at(0).at(0).toString(), "beta");
+  t += 5.0;
+  vm.tick();
+  EXPECT_EQ(connect_to.count(), 1);
+}
+
+TEST(ViewModel, FallsBackToTheFirstRobotWhenTheLastOneStaysAway) {
+  double t = 10.0;
+  ConsoleViewModel vm([&t] { return t; });
+  QSignalSpy connect_to(&vm, &ConsoleViewModel::connectRobot);
+  vm.setPreferredRobot("gone");
+  transport::RobotAnnouncement a;
+  a.robot_id = "alpha";
+  vm.onRobotAnnounced(a);
+  a.robot_id = "beta";
+  vm.onRobotAnnounced(a);
+  t += 1.9;
+  vm.tick();
+  EXPECT_EQ(connect_to.count(), 0);
+  t += 0.2;  // 2 s after the preference was set
+  vm.tick();
+  ASSERT_EQ(connect_to.count(), 1);
+  EXPECT_EQ(connect_to.at(0).at(0).toString(), "alpha");  // the first discovered
+  a.robot_id = "gone";  // too late: no switch behind the operator's back
+  vm.onRobotAnnounced(a);
+  vm.tick();
+  EXPECT_EQ(connect_to.count(), 1);
+  EXPECT_EQ(vm.connectedRobotId(), "alpha");
+}
+
+TEST(ViewModel, RobotIdFromTheCommandLineWinsOverTheLastRobot) {
+  double t = 10.0;
+  ConsoleViewModel vm([&t] { return t; });
+  QSignalSpy connect_to(&vm, &ConsoleViewModel::connectRobot);
+  vm.onConnected("cli-robot");  // what --robot-id does
+  vm.setPreferredRobot("beta");
+  transport::RobotAnnouncement a;
+  a.robot_id = "beta";
+  vm.onRobotAnnounced(a);
+  t += 3.0;
+  vm.tick();
+  EXPECT_EQ(connect_to.count(), 0);
+  EXPECT_EQ(vm.connectedRobotId(), "cli-robot");
+  // Without a preference, the first robot announced is taken at once (SPEC §4).
+  ConsoleViewModel fresh([&t] { return t; });
+  QSignalSpy fresh_connect(&fresh, &ConsoleViewModel::connectRobot);
+  fresh.setPreferredRobot("");
+  fresh.onRobotAnnounced(a);
+  ASSERT_EQ(fresh_connect.count(), 1);
+}

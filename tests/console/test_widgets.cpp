@@ -5,6 +5,7 @@
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QPushButton>
+#include <QSettings>
 #include <QSignalSpy>
 #include <QTest>
 #include <cmath>
@@ -273,4 +274,84 @@ TEST(MainWindow, StatusShowsASubMillisecondRoundTrip) {
   r.vm.onHeartbeat(true, 0.00002, 0.0);
   // "<" is escaped for the rich-text label, so it shows instead of starting a tag.
   EXPECT_TRUE(w.linkText().contains("round trip &lt; 0.1 ms")) << w.linkText().toStdString();
+}
+
+TEST(MainWindow, ShiftArrowsMoveTheFloorCursorAndEnterSendsTheGoal) {
+  Rig r;
+  MainWindow w(&r.vm);
+  w.resize(1280, 800);
+  w.show();
+  QSignalSpy goals(&r.vm, &ConsoleViewModel::goalCommand);
+  QSignalSpy vel(&r.vm, &ConsoleViewModel::velocityCommand);
+  QWidget* target = w.videoView();
+  auto key = [&](QEvent::Type type, int k, Qt::KeyboardModifiers m, bool repeat = false) {
+    QKeyEvent ev(type, k, m, QString(), repeat);
+    QApplication::sendEvent(target, &ev);
+  };
+  key(QEvent::KeyPress, Qt::Key_Up, Qt::ShiftModifier);  // shows the cursor 1.5 m ahead
+  key(QEvent::KeyRelease, Qt::Key_Up, Qt::ShiftModifier);
+  ASSERT_TRUE(r.vm.floorCursor());
+  for (int i = 0; i < 4; ++i) {  // auto-repeat moves it on: 4 x 10 cm ahead
+    key(QEvent::KeyPress, Qt::Key_Up, Qt::ShiftModifier, i > 0);
+  }
+  key(QEvent::KeyRelease, Qt::Key_Up, Qt::ShiftModifier);
+  key(QEvent::KeyPress, Qt::Key_Left, Qt::ShiftModifier);
+  key(QEvent::KeyRelease, Qt::Key_Left, Qt::ShiftModifier);
+  EXPECT_NEAR(r.vm.floorCursor()->x(), 1.9, 1e-9);
+  EXPECT_NEAR(r.vm.floorCursor()->y(), 0.1, 1e-9);
+  EXPECT_EQ(r.vm.mode(), Mode::click);
+  EXPECT_EQ(vel.count(), 0);  // Shift + arrows never drive
+  // The cursor is drawn: a white ring, and the green footprint at the cursor.
+  const QImage img = target->grab().toImage().convertToFormat(QImage::Format_RGB32);
+  EXPECT_GT(countColour(img, qRgb(0, 220, 90)), 50);
+  key(QEvent::KeyPress, Qt::Key_Return, Qt::NoModifier);
+  key(QEvent::KeyRelease, Qt::Key_Return, Qt::NoModifier);
+  ASSERT_EQ(goals.count(), 1);
+  const auto g = goals.at(0).at(0).value<transport::CmdGoal>();
+  const core::Pixel px = r.pixelOf(1.9, 0.1);
+  EXPECT_NEAR(g.u_px, px.u, 1e-6);
+  EXPECT_NEAR(g.v_px, px.v, 1e-6);
+  EXPECT_FALSE(r.vm.floorCursor());
+  // Enter again without a cursor shows it, and sends nothing.
+  key(QEvent::KeyPress, Qt::Key_Enter, Qt::KeypadModifier);
+  EXPECT_EQ(goals.count(), 1);
+  EXPECT_TRUE(r.vm.floorCursor());
+  // Plain arrows still drive (SPEC §4) and take the cursor away.
+  key(QEvent::KeyPress, Qt::Key_Up, Qt::NoModifier);
+  EXPECT_EQ(r.vm.mode(), Mode::joystick);
+  EXPECT_FALSE(r.vm.floorCursor());
+  ASSERT_GE(vel.count(), 1);
+  EXPECT_GT(vel.last().at(0).value<transport::CmdVelocity>().v_mps, 0.0);
+  // Released with Shift now down: it still stops.
+  key(QEvent::KeyRelease, Qt::Key_Up, Qt::ShiftModifier);
+  EXPECT_FALSE(vel.last().at(0).value<transport::CmdVelocity>().deadman);
+  EXPECT_DOUBLE_EQ(vel.last().at(0).value<transport::CmdVelocity>().v_mps, 0.0);
+}
+
+TEST(MainWindow, LastRobotIsSavedAndPreferredNextTime) {
+  {
+    QSettings s;
+    s.remove("console/last_robot");
+  }
+  {
+    Rig r;  // connected to webot-1
+    MainWindow w(&r.vm);
+    w.show();
+    w.close();  // saves the settings
+  }
+  double t = 50.0;
+  ConsoleViewModel vm([&t] { return t; });
+  MainWindow w(&vm);
+  w.restoreSettings();
+  EXPECT_EQ(vm.preferredRobot(), "webot-1");
+  QSignalSpy connect_to(&vm, &ConsoleViewModel::connectRobot);
+  transport::RobotAnnouncement a;
+  a.robot_id = "other";
+  vm.onRobotAnnounced(a);
+  a.robot_id = "webot-1";
+  t += 0.5;
+  vm.onRobotAnnounced(a);
+  ASSERT_EQ(connect_to.count(), 1);
+  EXPECT_EQ(connect_to.at(0).at(0).toString(), "webot-1");
+  QSettings().remove("console/last_robot");
 }

@@ -31,8 +31,11 @@ class MainWindow : public QMainWindow {
   QString videoText() const;
   QString navText() const;
   /// @brief Handles a console key; true if it was one (used by the event filter).
-  bool handleKey(int key, bool press, bool auto_repeat);
-  /// @brief Restores geometry/mode from QSettings; saves on close.
+  /// Shift + arrows move the keyboard floor cursor, Enter sends the goal there.
+  bool handleKey(int key, bool press, bool auto_repeat,
+                 Qt::KeyboardModifiers modifiers = Qt::NoModifier);
+  /// @brief Restores geometry, mode and the preferred (last) robot from QSettings; saves
+  /// them on close.
   void restoreSettings();
 
  protected:

@@ -36,6 +36,9 @@ struct ViewModelOptions {
   double drag_min_m = 0.15;    ///< a drag shorter than this on the floor sets no heading
   double path_half_width_m = 0.12;
   double joystick_speed_fraction = 0.6;  ///< keys drive at this fraction of the limits
+  double cursor_step_m = 0.1;            ///< keyboard floor cursor step (Shift + arrows)
+  double cursor_start_m = 1.5;           ///< where the floor cursor first appears (ahead)
+  double preferred_robot_wait_s = 2.0;   ///< how long to wait for the last robot used
 };
 
 /// @brief The hover preview at one frame pixel.
@@ -106,6 +109,8 @@ class ConsoleViewModel : public QObject {
   /// @brief The last notice shown to the operator (refused click, ...), and when.
   const QString& lastNotice() const { return notice_; }
   double lastNoticeS() const { return notice_s_; }
+  /// @brief The keyboard floor cursor, in the shown frame's base (metres), if shown.
+  const std::optional<Eigen::Vector2d>& floorCursor() const { return cursor_m_; }
   /// @brief Banner text over the video ("" when none).
   QString bannerText() const;
 
@@ -129,6 +134,19 @@ class ConsoleViewModel : public QObject {
   bool releaseAt(const core::Pixel& frame_px);
   /// @brief A click without drag. @return true if a goal was sent.
   bool clickAt(const core::Pixel& frame_px, std::optional<double> heading_rad = std::nullopt);
+  /// @brief Keyboard click-to-go (Shift + arrows): the first call shows the floor cursor
+  /// (switching to click mode), later ones move it by cursor_step_m ahead (forward_steps)
+  /// and to the left (left_steps) on the floor. It stays in the picture and within a metre
+  /// beyond the click range. @return true if the cursor was shown or moved.
+  bool moveFloorCursor(int forward_steps, int left_steps);
+  /// @brief Enter: sends the goal at the floor cursor, with the same checks and messages as a
+  /// click; without a cursor, shows it first. @return true if a goal was sent (the cursor
+  /// then goes away).
+  bool sendFloorCursorGoal();
+  /// @brief Removes the floor cursor. @return true if there was one.
+  bool removeFloorCursor();
+  /// @brief Esc: removes the floor cursor and cancels the goal (SPEC: Esc cancels).
+  void escape();
   void keyPressed(DriveKey key);
   void keyReleased(DriveKey key);
   void releaseAllKeys();
@@ -143,6 +161,11 @@ class ConsoleViewModel : public QObject {
   /// whatever the sign convention of the robot's tilt joint.
   void lookDown(int steps);
   void selectRobot(const QString& robot_id);
+  /// @brief The robot used last time (QSettings): if it is announced within
+  /// preferred_robot_wait_s from now it is chosen, else the first robot discovered. Does
+  /// nothing once a robot is chosen (--robot-id wins).
+  void setPreferredRobot(const QString& robot_id);
+  const QString& preferredRobot() const { return preferred_robot_; }
   /// @brief Called by the video widget once a frame has been painted (latency figure).
   void framePainted(std::uint64_t frame_id);
   /// @brief Steady-rate work: link/video timeouts and joystick commands (20 Hz timer).
@@ -185,6 +208,15 @@ class ConsoleViewModel : public QObject {
   std::optional<double> defaultHeadingInShownFrame() const;
   /// @brief Refuses a click when the link or the video is lost (posts why).
   bool clicksAllowed();
+  /// @brief The hover check itself (hoverAt also hands the preview back to the pointer).
+  void checkHover(const core::Pixel& frame_px);
+  /// @brief Where a floor point of the shown frame's base is in the picture, if it is.
+  std::optional<core::Pixel> pictureOf(const Eigen::Vector2d& floor_m) const;
+  /// @brief Places the hover preview on the floor cursor (hides it if out of the picture).
+  void refreshCursorHover();
+  /// @brief Picks a robot once none is chosen: the preferred one, or after the wait the
+  /// first discovered.
+  void autoSelectRobot();
 
   ClockFn clock_;
   ViewModelOptions options_;
@@ -204,6 +236,8 @@ class ConsoleViewModel : public QObject {
   transport::Path path_;
   std::vector<transport::RobotAnnouncement> robots_;
   QString robot_id_;
+  QString preferred_robot_;
+  double preferred_until_s_ = -1.0;
 
   Mode mode_ = Mode::click;
   DriveInput drive_;
@@ -214,6 +248,7 @@ class ConsoleViewModel : public QObject {
   bool pressing_ = false;
   core::Pixel press_px_;
   std::optional<double> drag_heading_;
+  std::optional<Eigen::Vector2d> cursor_m_;
   core::JointValues joints_cmd_;
 
   double last_heartbeat_s_ = -1.0;

@@ -310,7 +310,7 @@ QString MainWindow::navText() const {
   if (model_->goalActive()) {
     t += tr(", %1 m left").arg(n.distance_left_m, 0, 'f', 1);
   }
-  if (!n.reason.empty()) {
+  if (!n.reason.empty() && n.reason != n.state) {  // "cancelled" twice says nothing more
     t += QStringLiteral("<br>") + QString::fromStdString(n.reason).toHtmlEscaped();
   }
   return t;

@@ -89,22 +89,30 @@ void drawPreview(QPainter& p, const QPolygonF& poly, bool ok) {
   drawSymbol(p, centre, r, ok);
 }
 
-/// The keyboard floor cursor: a ring with a centre dot, dark and white halos.
-void drawKeyboardCursor(QPainter& p, const QPointF& at) {
-  p.setBrush(Qt::NoBrush);
-  for (const auto& [c, w] :
-       {std::pair{QColor(0, 0, 0), 8.0}, std::pair{QColor(255, 255, 255), 4.0}}) {
-    p.setPen(QPen(c, w));
-    p.drawEllipse(at, 14.0, 14.0);
-  }
-  p.setPen(QPen(Qt::black, 2));
+/// The keyboard floor cursor: four arrow heads around the previewed footprint (`box`), a
+/// hint that Shift + arrows move it, white with a dark rim.
+void drawKeyboardCursor(QPainter& p, const QRectF& box) {
+  const double a = 12.0;  // arrow head half-width
+  const double gap = 8.0;
+  const QPointF c = box.center();
+  const QPointF tips[] = {{c.x(), box.top() - gap - a},
+                          {c.x(), box.bottom() + gap + a},
+                          {box.left() - gap - a, c.y()},
+                          {box.right() + gap + a, c.y()}};
+  const QPointF dirs[] = {{0, -1}, {0, 1}, {-1, 0}, {1, 0}};
+  p.setPen(QPen(Qt::black, 3, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
   p.setBrush(Qt::white);
-  p.drawEllipse(at, 4.0, 4.0);
+  for (int k = 0; k < 4; ++k) {
+    const QPointF d = dirs[k];
+    const QPointF n(-d.y(), d.x());
+    const QPointF base = tips[k] - a * d;
+    p.drawPolygon(QPolygonF(QVector<QPointF>{tips[k], base + a * n, base - a * n}));
+  }
 }
 
 /// Text in a dark rounded box, readable over any video.
 void drawLabel(QPainter& p, const QPointF& anchor, const QString& text, const QColor& edge,
-               const QRectF& bounds) {
+               const QRectF& bounds, const QRectF& avoid = QRectF()) {
   QFont f = p.font();
   f.setPointSizeF(15);
   f.setBold(true);
@@ -113,15 +121,38 @@ void drawLabel(QPainter& p, const QPointF& anchor, const QString& text, const QC
   const QRectF area = bounds.adjusted(4, 4, -4, -4);
   QRectF r = fm.boundingRect(QRectF(0, 0, area.width() - 20, 1000), Qt::TextWordWrap, text)
                  .adjusted(-10, -6, 10, 6);
-  r.moveTopLeft(anchor + QPointF(18, 18));
-  if (r.right() > area.right()) {
-    r.moveRight(anchor.x() - 18);  // left of the pointer
+  // Beside the footprint rather than over it: right, below, left, above.
+  bool placed = false;
+  if (avoid.isValid() && !avoid.isEmpty()) {
+    const QRectF keep_off = avoid.adjusted(-10, -10, 10, 10);
+    for (int side = 0; side < 4 && !placed; ++side) {
+      QRectF c = r;
+      if (side == 0 || side == 2) {
+        side == 0 ? c.moveLeft(keep_off.right()) : c.moveRight(keep_off.left());
+        c.moveTop(std::clamp(anchor.y() - c.height() / 2.0, area.top(),
+                             std::max(area.top(), area.bottom() - c.height())));
+      } else {
+        side == 1 ? c.moveTop(keep_off.bottom()) : c.moveBottom(keep_off.top());
+        c.moveLeft(std::clamp(anchor.x() - c.width() / 2.0, area.left(),
+                              std::max(area.left(), area.right() - c.width())));
+      }
+      if (area.contains(c) && !c.intersects(avoid)) {
+        r = c;
+        placed = true;
+      }
+    }
   }
-  if (r.left() < area.left()) {
-    r.moveLeft(area.left());
-  }
-  if (r.bottom() > area.bottom()) {
-    r.moveBottom(anchor.y() - 18);  // above the pointer
+  if (!placed) {
+    r.moveTopLeft(anchor + QPointF(18, 18));
+    if (r.right() > area.right()) {
+      r.moveRight(anchor.x() - 18);  // left of the pointer
+    }
+    if (r.left() < area.left()) {
+      r.moveLeft(area.left());
+    }
+    if (r.bottom() > area.bottom()) {
+      r.moveBottom(anchor.y() - 18);  // above the pointer
+    }
   }
   p.setPen(QPen(edge, 3));
   p.setBrush(QColor(0, 0, 0, 200));
@@ -169,6 +200,17 @@ std::optional<core::Pixel> VideoView::toFrame(const QPoint& widget_pos) const {
   return widgetToFrame(layout(), widgetPixelCentre(widget_pos.x(), widget_pos.y()));
 }
 
+bool VideoView::noticeShown() const {
+  return !model_->lastNotice().isEmpty() && model_->now() - model_->lastNoticeS() < 4.0;
+}
+
+double VideoView::noticeBandHeight() const {
+  QFont f = font();
+  f.setPointSizeF(15);
+  f.setBold(true);
+  return 1.5 * QFontMetricsF(f).height() * 1.8;  // the notice box is centred 1 height up
+}
+
 void VideoView::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.fillRect(rect(), QColor(16, 16, 16));
@@ -213,8 +255,11 @@ void VideoView::paintEvent(QPaintEvent*) {
     // Hover preview (see drawPreview): never colour alone.
     if (o.hover_active) {
       const QColor c = o.hover_ok ? kAcceptGreen : kRefuseRed;
+      QRectF box;  // what the label must not cover
       for (const auto& piece : o.hover_footprint) {
-        drawPreview(p, toPolygon(l, piece), o.hover_ok);
+        const QPolygonF poly = toPolygon(l, piece);
+        drawPreview(p, poly, o.hover_ok);
+        box = box.isNull() ? poly.boundingRect() : box.united(poly.boundingRect());
       }
       for (const auto& piece : o.drag_arrow) {
         drawHaloLine(p, toPolygon(l, piece), kAcceptGreen, 4.0);
@@ -224,7 +269,11 @@ void VideoView::paintEvent(QPaintEvent*) {
         drawSymbol(p, at, 10.0, false);  // nothing to place on the floor there: a cross
       }
       if (o.keyboard_cursor) {
-        drawKeyboardCursor(p, at);
+        if (box.isNull()) {
+          box = QRectF(at - QPointF(12, 12), at + QPointF(12, 12));
+        }
+        drawKeyboardCursor(p, box);
+        box.adjust(-30, -30, 30, 30);  // the arrow heads
       }
       QString text = QString::fromStdString(o.hover_text);
       if (o.hover_ok) {
@@ -237,7 +286,11 @@ void VideoView::paintEvent(QPaintEvent*) {
         text = QStringLiteral("\u2716 ") + text;
       }
       p.setClipping(false);
-      drawLabel(p, at, text, c, QRectF(rect()));
+      QRectF label_area(rect());
+      if (noticeShown()) {
+        label_area.setBottom(height() - noticeBandHeight() - 6.0);  // keep the notice readable
+      }
+      drawLabel(p, at, text, c, label_area, box);
     }
     p.setClipping(false);
     if (model_->frame().meta.frame_id != last_painted_frame_) {
@@ -250,7 +303,7 @@ void VideoView::paintEvent(QPaintEvent*) {
     drawBanner(p, rect(), banner);
   }
   // Recent notice (refused click, goal sent, ...) at the bottom for a few seconds.
-  if (!model_->lastNotice().isEmpty() && model_->now() - model_->lastNoticeS() < 4.0) {
+  if (noticeShown()) {
     QFont f = p.font();
     f.setPointSizeF(15);
     f.setBold(true);

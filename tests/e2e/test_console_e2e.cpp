@@ -3,6 +3,8 @@
 //
 // 1. Find the red floor mark on the screen, move the mouse onto its centre, click: the
 //    robot arrives within 15 cm of the mark's centre (agent sim_truth).
+//    Then Esc cancels a clicked goal, and a goal set with the keyboard alone (Shift+arrows
+//    move the floor cursor, Enter) is accepted and cancelled.
 // 2. Hold the Up key: the robot moves.
 // 3. Kill the console while Up is held: the agent stops the robot within 0.5 s.
 #include <gtest/gtest.h>
@@ -260,6 +262,30 @@ TEST(ConsoleEndToEnd, ClickOnTheMarkArrivesKeysDriveKillStops) {
         run("xdotool key Escape");
         EXPECT_TRUE(log.waitFor("nav_state", "cancelled", t_esc, 15.0)) << "Esc did not cancel";
       }
+    }
+  }
+
+  // Keyboard-only click-to-go: Shift+Up shows the floor cursor 1.5 m ahead, three more move
+  // it to 1.8 m, Shift+Left 10 cm to the left; Enter sends the goal; Esc cancels it.
+  {
+    run("xdotool mousemove 1395 895");  // the pointer off the video: the keyboard leads
+    sleepS(0.5);
+    run("xdotool key shift+Up");
+    sleepS(0.3);
+    run("xdotool key shift+Up shift+Up shift+Up shift+Left");
+    sleepS(0.8);
+    screenshot("console_e2e_keyboard.png");
+    const double t_enter = nowS();
+    run("xdotool key Return");
+    const auto kb = log.waitFor("nav_state", "navigating", t_enter, 30.0);
+    EXPECT_TRUE(kb) << "Enter on the floor cursor sent no accepted goal";
+    if (kb) {
+      std::printf("[figure] Enter -> goal accepted (navigating logged): %.0f ms\n",
+                  (kb->arrival_s - t_enter) * 1000.0);
+      sleepS(0.8);
+      const double t_esc = nowS();
+      run("xdotool key Escape");
+      EXPECT_TRUE(log.waitFor("nav_state", "cancelled", t_esc, 15.0)) << "Esc did not cancel";
     }
   }
 

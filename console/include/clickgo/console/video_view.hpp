@@ -31,6 +31,9 @@ class VideoView : public QWidget {
 
  private:
   std::optional<core::Pixel> toFrame(const QPoint& widget_pos) const;
+  /// @brief A notice (goal sent, refusal, ...) is shown at the bottom, and how tall its band is.
+  bool noticeShown() const;
+  double noticeBandHeight() const;
 
   ConsoleViewModel* model_;
   std::uint64_t last_painted_frame_ = 0;

@@ -120,7 +120,7 @@ MainWindow::MainWindow(ConsoleViewModel* model, QWidget* parent)
 
   connect(mode_button_, &QPushButton::clicked, model_, [this] { model_->toggleMode(); });
   connect(stop, &QPushButton::clicked, model_, [this] { model_->stop(); });
-  connect(cancel, &QPushButton::clicked, model_, [this] { model_->cancelGoal(); });
+  connect(cancel, &QPushButton::clicked, model_, [this] { model_->escape(); });  // as Esc
   connect(up, &QPushButton::clicked, model_, [this] { handleKey(Qt::Key_PageUp, true, false); });
   connect(down, &QPushButton::clicked, model_,
           [this] { handleKey(Qt::Key_PageDown, true, false); });

@@ -321,6 +321,10 @@ void VideoView::paintEvent(QPaintEvent*) {
 }
 
 void VideoView::mouseMoveEvent(QMouseEvent* event) {
+  if (!pressed_ && event->pos() == last_move_pos_) {
+    return;  // a synthetic move of a pointer at rest must not take the keyboard cursor away
+  }
+  last_move_pos_ = event->pos();
   const auto px = toFrame(event->pos());
   if (pressed_) {
     if (px) {
@@ -366,6 +370,7 @@ void VideoView::mouseReleaseEvent(QMouseEvent* event) {
 }
 
 void VideoView::leaveEvent(QEvent*) {
+  last_move_pos_ = QPoint(-1, -1);
   if (!pressed_) {
     model_->clearHover();
   }

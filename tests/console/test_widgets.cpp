@@ -355,3 +355,19 @@ TEST(MainWindow, LastRobotIsSavedAndPreferredNextTime) {
   EXPECT_EQ(connect_to.at(0).at(0).toString(), "webot-1");
   QSettings().remove("console/last_robot");
 }
+
+TEST(VideoView, PointerAtRestLeavesTheKeyboardCursorAlone) {
+  Rig r;
+  VideoView view(&r.vm);
+  view.resize(640, 480);
+  view.show();
+  const core::Pixel a = r.pixelOf(2.0, 0.3);
+  const QPoint at(static_cast<int>(std::lround(a.u)), static_cast<int>(std::lround(a.v)));
+  sendMouse(&view, QEvent::MouseMove, at);
+  ASSERT_TRUE(r.vm.moveFloorCursor(0, 0));
+  sendMouse(&view, QEvent::MouseMove, at);  // synthetic: the pointer did not move
+  EXPECT_TRUE(r.vm.floorCursor());
+  sendMouse(&view, QEvent::MouseMove, at + QPoint(3, 0));  // a real move: the pointer leads
+  EXPECT_FALSE(r.vm.floorCursor());
+  EXPECT_TRUE(r.vm.hover().active);
+}

@@ -38,6 +38,7 @@ class VideoView : public QWidget {
   ConsoleViewModel* model_;
   std::uint64_t last_painted_frame_ = 0;
   bool pressed_ = false;
+  QPoint last_move_pos_{-1, -1};
 };
 
 }  // namespace clickgo::console

@@ -21,10 +21,8 @@ agent::LidarScan castScan(const Scene& scene, const core::Pose2D& robot_pose,
   scan.sensor_z_m = config.z_m;
   scan.ranges_m.resize(static_cast<std::size_t>(beams));
 
-  const double c = std::cos(robot_pose.yaw_rad);
-  const double s = std::sin(robot_pose.yaw_rad);
-  const Eigen::Vector2d origin(robot_pose.x_m + c * config.x_m - s * config.y_m,
-                               robot_pose.y_m + s * config.x_m + c * config.y_m);
+  const Eigen::Vector2d origin =
+      core::transformPoint(robot_pose, Eigen::Vector2d(config.x_m, config.y_m));
   const double yaw0 = robot_pose.yaw_rad + scan.sensor_pose.yaw_rad;
   std::normal_distribution<double> noise(0.0, 1.0);
   for (int i = 0; i < beams; ++i) {

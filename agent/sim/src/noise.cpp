@@ -21,12 +21,7 @@ NoiseKind parseNoiseKind(const std::string& name) {
 NoiseDraw drawNoise(NoiseKind kind, const core::RobotConfig& robot, std::mt19937_64& rng) {
   NoiseDraw d;
   // Joint names in chain order; every joint gets an entry (0 when ideal).
-  std::vector<std::string> joints;
-  for (const auto& row : robot.chain) {
-    if (row.joint) {
-      joints.push_back(*row.joint);
-    }
-  }
+  const std::vector<std::string> joints = core::KinematicChain(robot.chain).jointNames();
   for (const auto& name : joints) {
     d.joint_offsets_deg[name] = 0.0;
   }

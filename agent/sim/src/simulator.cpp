@@ -17,12 +17,10 @@ namespace clickgo::sim {
 namespace {
 
 core::Polygon2D placed(const core::Polygon2D& local, const core::Pose2D& pose) {
-  const double c = std::cos(pose.yaw_rad);
-  const double s = std::sin(pose.yaw_rad);
   core::Polygon2D out;
   out.reserve(local.size());
   for (const auto& p : local) {
-    out.emplace_back(pose.x_m + c * p.x() - s * p.y(), pose.y_m + s * p.x() + c * p.y());
+    out.push_back(core::transformPoint(pose, p));
   }
   return out;
 }
@@ -57,6 +55,7 @@ struct Simulator::Impl {
   SimOptions options;
   NoiseDraw noise;
   core::CameraIntrinsics true_camera;
+  core::CameraRig true_rig;  ///< configured chain and axes with the true intrinsics
   double field_radius = 0.0;
   detail::DriveLimits limits;
   std::vector<detail::Solid> statics;
@@ -96,14 +95,9 @@ struct Simulator::Impl {
     return out;
   }
 
-  core::CameraRig trueRig() const {
-    return core::CameraRig(core::KinematicChain(configured.chain), configured.optical_axes,
-                           core::CameraModel(true_camera));
-  }
-
   Eigen::Isometry3d worldToOptical(const core::Pose2D& pose,
                                    const core::JointValues& true_joints) const {
-    return worldToBase(pose) * trueRig().baseToOptical(true_joints);
+    return worldToBase(pose) * true_rig.baseToOptical(true_joints);
   }
 
   const detail::CameraRenderer& camera() const {
@@ -222,6 +216,8 @@ Simulator::Simulator(World world, core::RobotConfig configured, SimOptions optio
   s.true_camera.cx += s.noise.cx_offset_px;
   s.true_camera.cy += s.noise.cy_offset_px;
   s.true_camera.distortion[0] += s.noise.k1_offset;
+  s.true_rig = core::CameraRig(core::KinematicChain(s.configured.chain), s.configured.optical_axes,
+                               core::CameraModel(s.true_camera));
   s.field_radius = detail::fieldRadius(s.true_camera);
 
   s.limits.max_speed_mps = s.configured.max_speed_mps;
@@ -245,10 +241,8 @@ Simulator::Simulator(World world, core::RobotConfig configured, SimOptions optio
                             "the robot's footprint at the start collides with the world");
   }
   s.joints_deg = s.configured.joints_deg;
-  for (const auto& row : s.configured.chain) {
-    if (row.joint && s.joints_deg.count(*row.joint) == 0) {
-      s.joints_deg[*row.joint] = 0.0;
-    }
+  for (const auto& name : s.true_rig.chain().jointNames()) {
+    s.joints_deg.emplace(name, 0.0);  // a chain joint without a default starts at 0
   }
   if (s.options.render_camera) {
     s.renderer = detail::CameraRenderer::shared(s.true_camera);
@@ -392,7 +386,7 @@ const NoiseDraw& Simulator::noise() const {
 }
 
 core::CameraRig Simulator::trueRig() const {
-  return impl_->trueRig();
+  return impl_->true_rig;
 }
 
 core::JointValues Simulator::trueJoints() const {

@@ -11,15 +11,13 @@ core::Polygon2D Obstacle::polygon() const {
   core::Polygon2D poly;
   switch (type) {
     case Type::box: {
-      const double c = std::cos(core::degToRad(yaw_deg));
-      const double s = std::sin(core::degToRad(yaw_deg));
+      const core::Pose2D pose{center_m.x(), center_m.y(), core::degToRad(yaw_deg)};
       const double hx = 0.5 * size_m.x();
       const double hy = 0.5 * size_m.y();
-      const double corners[4][2] = {{hx, hy}, {-hx, hy}, {-hx, -hy}, {hx, -hy}};
-      for (int i = 0; i < 4; ++i) {  // (+,+) (-,+) (-,-) (+,-): CCW in a y-up frame
-        const double x = corners[i][0];
-        const double y = corners[i][1];
-        poly.emplace_back(center_m.x() + c * x - s * y, center_m.y() + s * x + c * y);
+      // (+,+) (-,+) (-,-) (+,-): CCW in a y-up frame
+      for (const Eigen::Vector2d& corner : {Eigen::Vector2d(hx, hy), Eigen::Vector2d(-hx, hy),
+                                            Eigen::Vector2d(-hx, -hy), Eigen::Vector2d(hx, -hy)}) {
+        poly.push_back(core::transformPoint(pose, corner));
       }
       break;
     }

@@ -20,6 +20,14 @@ void printJson(std::FILE* out, const Json& j) {
   std::fflush(out);
 }
 
+/// Prints {"ok": false, "error": code, "message": sentence}; returns kExitRefused.
+int printRefusal(std::FILE* out, core::Refusal refusal, double max_range_m) {
+  printJson(out, Json{{"ok", false},
+                      {"error", std::string(core::refusalCode(refusal))},
+                      {"message", core::refusalMessage(refusal, max_range_m)}});
+  return kExitRefused;
+}
+
 /// Parses NAME=DEG; false with a reason on failure.
 bool parseJoint(const std::string& text, std::string& name, double& deg, std::string& why) {
   const size_t eq = text.find('=');
@@ -121,8 +129,8 @@ int runProjectCli(int argc, char** argv, std::FILE* in, std::FILE* out, std::FIL
     joints[name] = deg;
   }
 
-  core::Projector projector(core::CameraModel(cfg.camera), cfg.rig().baseToOptical(joints),
-                            cfg.max_range_m);
+  const core::CameraRig rig = cfg.rig();
+  const core::Projector projector(rig.camera(), rig.baseToOptical(joints), cfg.max_range_m);
   if (batch) {
     runBatch(projector, in, out, err);
     return kExitOk;
@@ -133,20 +141,14 @@ int runProjectCli(int argc, char** argv, std::FILE* in, std::FILE* out, std::FIL
       printJson(out, Json{{"ok", true}, {"x", hit.point_m.x()}, {"y", hit.point_m.y()}});
       return kExitOk;
     }
-    printJson(out, Json{{"ok", false},
-                        {"error", std::string(core::refusalCode(hit.refusal))},
-                        {"message", core::refusalMessage(hit.refusal, cfg.max_range_m)}});
-    return kExitRefused;
+    return printRefusal(out, hit.refusal, cfg.max_range_m);
   }
   const core::PixelHit hit = projector.floorToPixel(Eigen::Vector2d(ground[0], ground[1]));
   if (hit.ok()) {
     printJson(out, Json{{"ok", true}, {"u", hit.pixel.u}, {"v", hit.pixel.v}});
     return kExitOk;
   }
-  printJson(out, Json{{"ok", false},
-                      {"error", std::string(core::refusalCode(hit.refusal))},
-                      {"message", core::refusalMessage(hit.refusal, cfg.max_range_m)}});
-  return kExitRefused;
+  return printRefusal(out, hit.refusal, cfg.max_range_m);
 }
 
 }  // namespace clickgo::tools

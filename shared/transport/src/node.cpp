@@ -292,22 +292,12 @@ class ReaderListener : public ReaderListenerBase {
     Idl sample;
     dds::SampleInfo info;
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) {
-        std::string why;
-        if (!withinLimits(sample, &why)) {
-          dropped(why);
-          continue;
-        }
-        M message;
-        fromIdl(sample, &message);
-        if constexpr (kKeyed) {
-          seen(info.instance_handle, info.publication_handle, message.robot_id);
-        }
-        invokeUser(topic_, "on_data", callbacks_.on_data, message);
-      } else if (info.instance_state != dds::ALIVE_INSTANCE_STATE) {
-        if constexpr (kKeyed) {
-          goneInstance(info.instance_handle);
-        }
+      // Nothing may escape to the Fast DDS thread (an exception there terminates the process):
+      // the user callbacks are guarded by invokeUser, the conversion and bookkeeping here.
+      try {
+        deliver(sample, info);
+      } catch (const std::exception& e) {
+        transportLog().error("{}: dropped a sample: {}", topic_, e.what());
       }
     }
   }
@@ -344,6 +334,26 @@ class ReaderListener : public ReaderListenerBase {
     dds::InstanceHandle_t writer;
     bool alive = true;
   };
+
+  void deliver(const Idl& sample, const dds::SampleInfo& info) {
+    if (info.valid_data) {
+      std::string why;
+      if (!withinLimits(sample, &why)) {
+        dropped(why);
+        return;
+      }
+      M message;
+      fromIdl(sample, &message);
+      if constexpr (kKeyed) {
+        seen(info.instance_handle, info.publication_handle, message.robot_id);
+      }
+      invokeUser(topic_, "on_data", callbacks_.on_data, message);
+    } else if (info.instance_state != dds::ALIVE_INSTANCE_STATE) {
+      if constexpr (kKeyed) {
+        goneInstance(info.instance_handle);
+      }
+    }
+  }
 
   void dropped(const std::string& why) {
     const auto n = ++dropped_;

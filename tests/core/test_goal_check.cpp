@@ -2,6 +2,7 @@
 // footprint placed at the point.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "clickgo/core/goal_check.hpp"
@@ -14,6 +15,21 @@ namespace {
 using core::kPi;
 using core::LidarView;
 using core::Refusal;
+
+TEST(PointInPolygon, ConcaveShapeEitherOrientation) {
+  // An L: the notch (0.5..1, 0.5..1) is outside.
+  core::Polygon2D l{{0.0, 0.0}, {1.0, 0.0}, {1.0, 0.5}, {0.5, 0.5}, {0.5, 1.0}, {0.0, 1.0}};
+  for (int pass = 0; pass < 2; ++pass) {
+    EXPECT_TRUE(core::pointInPolygon(l, {0.25, 0.25}));
+    EXPECT_TRUE(core::pointInPolygon(l, {0.75, 0.25}));
+    EXPECT_TRUE(core::pointInPolygon(l, {0.25, 0.75}));
+    EXPECT_FALSE(core::pointInPolygon(l, {0.75, 0.75}));
+    EXPECT_FALSE(core::pointInPolygon(l, {1.5, 0.25}));
+    EXPECT_FALSE(core::pointInPolygon(l, {-0.1, 0.5}));
+    std::reverse(l.begin(), l.end());  // clockwise: same answers
+  }
+  EXPECT_FALSE(core::pointInPolygon({}, {0.0, 0.0}));
+}
 
 /// 360 beams from `origin`, ranges from a function of the angle.
 template <typename F>

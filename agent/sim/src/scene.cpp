@@ -75,18 +75,6 @@ bool insideConvex(const Solid& s, const Eigen::Vector2d& p) {
   return true;
 }
 
-bool insidePolygon(const core::Polygon2D& poly, const Eigen::Vector2d& p) {
-  bool in = false;  // even-odd rule, any simple polygon
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    if ((poly[i].y() > p.y()) != (poly[j].y() > p.y()) &&
-        p.x() < (poly[j].x() - poly[i].x()) * (p.y() - poly[i].y()) / (poly[j].y() - poly[i].y()) +
-                    poly[i].x()) {
-      in = !in;
-    }
-  }
-  return in;
-}
-
 bool segmentsIntersect(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
                        const Eigen::Vector2d& d) {
   const double d1 = cross(b - a, c - a);
@@ -161,7 +149,7 @@ void placeMovers(const std::vector<Eigen::Vector2d>& mover_positions_m, Scene& s
 }
 
 bool circleTouchesPolygon(const Eigen::Vector2d& c, double r, const core::Polygon2D& poly) {
-  if (insidePolygon(poly, c)) {
+  if (core::pointInPolygon(poly, c)) {
     return true;
   }
   for (std::size_t i = 0; i < poly.size(); ++i) {
@@ -248,7 +236,7 @@ int firstContact(const Scene& scene, const core::Polygon2D& poly) {
       }
     }
     for (const auto& q : s.polygon) {
-      if (insidePolygon(poly, q)) {
+      if (core::pointInPolygon(poly, q)) {
         return static_cast<int>(k);
       }
     }

@@ -10,23 +10,6 @@ bool validReturn(double r, double range_max_m) {
   return std::isfinite(r) && r > 0.0 && r <= range_max_m;
 }
 
-/// Even-odd rule; points on an edge count as inside.
-bool insidePolygon(const Polygon2D& poly, const Eigen::Vector2d& p) {
-  bool inside = false;
-  const size_t n = poly.size();
-  for (size_t i = 0, j = n - 1; i < n; j = i++) {
-    const Eigen::Vector2d& a = poly[i];
-    const Eigen::Vector2d& b = poly[j];
-    if ((a.y() > p.y()) != (b.y() > p.y())) {
-      const double x_cross = a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
-      if (p.x() < x_cross) {
-        inside = !inside;
-      }
-    }
-  }
-  return inside;
-}
-
 }  // namespace
 
 LidarView makeLidarView(const std::vector<double>& angles_rad, const std::vector<double>& ranges_m,
@@ -91,7 +74,7 @@ Refusal checkFloorPoint(const Eigen::Vector2d& point_m, const LidarView& scan,
       }
       const Eigen::Vector2d hit = scan.origin_m + r * Eigen::Vector2d(std::cos(scan.angles_rad[i]),
                                                                       std::sin(scan.angles_rad[i]));
-      if (insidePolygon(footprint_m, transformPoint(to_local, hit))) {
+      if (pointInPolygon(footprint_m, transformPoint(to_local, hit))) {
         return Refusal::on_obstacle;
       }
     }

@@ -35,4 +35,20 @@ double wrapAngle(double angle_rad) {
   return a - kPi;
 }
 
+bool pointInPolygon(const Polygon2D& polygon, const Eigen::Vector2d& point) {
+  bool inside = false;
+  const size_t n = polygon.size();
+  for (size_t i = 0, j = n - 1; i < n; j = i++) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d& b = polygon[j];
+    if ((a.y() > point.y()) != (b.y() > point.y())) {
+      const double x_cross = a.x() + (point.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+      if (point.x() < x_cross) {
+        inside = !inside;
+      }
+    }
+  }
+  return inside;
+}
+
 }  // namespace clickgo::core

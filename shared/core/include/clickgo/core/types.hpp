@@ -40,6 +40,10 @@ using JointValues = std::map<std::string, double>;
 /// @brief A polygon or polyline on the floor (metres).
 using Polygon2D = std::vector<Eigen::Vector2d>;
 
+/// @brief Even-odd point-in-polygon test, for any simple polygon of either orientation (a
+/// point exactly on an edge may count either way).
+bool pointInPolygon(const Polygon2D& polygon, const Eigen::Vector2d& point);
+
 /// @brief A pixel position (u right, v down), in pixels.
 struct Pixel {
   double u = 0.0;

@@ -199,10 +199,10 @@ TEST(VelocityGovernor, PointsInsideTheFootprintAreIgnored) {
 
 TEST(PointInPolygon, Square) {
   const auto fp = footprint();
-  EXPECT_TRUE(pointInPolygon(fp, {0.0, 0.0}));
-  EXPECT_TRUE(pointInPolygon(fp, {0.24, -0.21}));
-  EXPECT_FALSE(pointInPolygon(fp, {0.26, 0.0}));
-  EXPECT_FALSE(pointInPolygon(fp, {0.0, -0.23}));
+  EXPECT_TRUE(core::pointInPolygon(fp, {0.0, 0.0}));
+  EXPECT_TRUE(core::pointInPolygon(fp, {0.24, -0.21}));
+  EXPECT_FALSE(core::pointInPolygon(fp, {0.26, 0.0}));
+  EXPECT_FALSE(core::pointInPolygon(fp, {0.0, -0.23}));
 }
 
 }  // namespace

@@ -173,10 +173,6 @@ SafetyOutput Supervisor::update(double nav_v_mps, double nav_w_radps, bool goal_
     v = 0.0;
     w = 0.0;
   }
-  if (link_.state() != LinkState::up || cause == "lidar_stale") {
-    v = 0.0;
-    w = 0.0;
-  }
   const GovernedCommand g = governor_.govern(v, w, sensor_now);
   out.v_mps = g.v_mps;
   out.w_radps = g.w_radps;

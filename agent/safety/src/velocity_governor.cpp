@@ -64,22 +64,6 @@ GovernorConfig governorConfigFor(const core::RobotConfig& robot) {
   return c;
 }
 
-bool pointInPolygon(const core::Polygon2D& polygon, const Eigen::Vector2d& point) {
-  bool inside = false;
-  const std::size_t n = polygon.size();
-  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-    const auto& a = polygon[i];
-    const auto& b = polygon[j];
-    if ((a.y() > point.y()) != (b.y() > point.y())) {
-      const double x = (b.x() - a.x()) * (point.y() - a.y()) / (b.y() - a.y()) + a.x();
-      if (point.x() < x) {
-        inside = !inside;
-      }
-    }
-  }
-  return inside;
-}
-
 VelocityGovernor::VelocityGovernor(core::Polygon2D footprint_m, GovernorConfig config)
     : footprint_m_(std::move(footprint_m)), config_(config) {
   if (config_.max_turn_accel_radps2 <= 0.0) {
@@ -94,7 +78,7 @@ void VelocityGovernor::setObstaclePoints(std::vector<Eigen::Vector2d> points_m) 
   points_m_.clear();
   points_m_.reserve(points_m.size());
   for (const auto& p : points_m) {
-    if (p.allFinite() && !pointInPolygon(footprint_m_, p)) {
+    if (p.allFinite() && !core::pointInPolygon(footprint_m_, p)) {
       points_m_.push_back(p);
     }
   }
@@ -128,7 +112,7 @@ bool VelocityGovernor::hitsAt(const core::Pose2D& pose,
                               const std::vector<Eigen::Vector2d>& pts) const {
   const core::Pose2D inv = core::inverse(pose);
   for (const auto& q : pts) {
-    if (pointInPolygon(footprint_m_, core::transformPoint(inv, q))) {
+    if (core::pointInPolygon(footprint_m_, core::transformPoint(inv, q))) {
       return true;
     }
   }

@@ -91,7 +91,4 @@ class VelocityGovernor {
   std::optional<double> last_time_s_;
 };
 
-/// @brief Point-in-polygon (even-odd rule).
-bool pointInPolygon(const core::Polygon2D& polygon, const Eigen::Vector2d& point);
-
 }  // namespace clickgo::safety

@@ -17,11 +17,9 @@
 namespace clickgo::service::test {
 namespace {
 
-/// Before any participant exists: intra-process delivery off (see the XML file), since agent
-/// and client share this process.
-const bool kNoIntraprocess = [] {
-  setenv("FASTRTPS_DEFAULT_PROFILES_FILE",
-         CLICKGO_TEST_RESOURCES "/agent/fastdds_no_intraprocess.xml", 0);
+/// Before any participant exists: no DEFAULT_FASTRTPS_PROFILES.xml from the working directory
+/// (intra-process delivery is switched off by the transport itself).
+const bool kSkipDefaultXml = [] {
   setenv("SKIP_DEFAULT_XML", "1", 0);
   return true;
 }();

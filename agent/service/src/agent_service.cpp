@@ -83,7 +83,15 @@ struct AgentService::Impl {
     createEndpoints();
   }
 
-  ~Impl() { stop(); }
+  ~Impl() {
+    stop();
+    // The readers go first: their Fast DDS callbacks post into the inbox, which is declared
+    // after them and so would be destroyed before them.
+    goal_r.reset();
+    control_r.reset();
+    velocity_r.reset();
+    heartbeat_r.reset();
+  }
 
   static nav::ControllerConfig navigatorConfig(const AgentOptions& o) {
     nav::ControllerConfig c;

@@ -273,10 +273,6 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain")->check(CLI::Range(0, 232));
   app.add_option("--json", json_out, "Write the figures as JSON");
   CLI11_PARSE(app, argc, argv);
-  // Agent and client share this process in phase 2: intra-process delivery off (Fast DDS 2.9
-  // can deadlock between two participants of one process delivering to each other).
-  const std::string xml = clickgo::service::resourceDir() + "/agent/fastdds_no_intraprocess.xml";
-  setenv("FASTRTPS_DEFAULT_PROFILES_FILE", xml.c_str(), 0);
   robot = clickgo::service::resolveResource(robot, "robots");
   world = clickgo::service::resolveResource(world, "worlds");
   Figures fig;

@@ -27,16 +27,7 @@ bool pointInInflatedPolygon(const core::Polygon2D& polygon, const Eigen::Vector2
   const std::size_t n = polygon.size();
   if (n < 3)
     return false;
-  bool inside = false;
-  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-    const auto& a = polygon[i];
-    const auto& b = polygon[j];
-    if (((a.y() > point.y()) != (b.y() > point.y())) &&
-        (point.x() < (b.x() - a.x()) * (point.y() - a.y()) / (b.y() - a.y()) + a.x())) {
-      inside = !inside;
-    }
-  }
-  if (inside)
+  if (core::pointInPolygon(polygon, point))
     return true;
   if (margin_m <= 0.0)
     return false;
@@ -77,6 +68,9 @@ bool approachIsClear(const core::Pose2D& pose, const core::Pose2D& goal,
   for (int i = 0; i <= nt; ++i) {
     poses.push_back({rel.x_m, rel.y_m, drive_yaw + final_turn * i / nt});
   }
+  // Obstacle points are moved into each sampled footprint's frame: invert the poses once.
+  for (auto& p : poses)
+    p = core::inverse(p);
   // Radius of the footprint for a cheap pre-filter.
   double radius = 0.0;
   for (const auto& v : footprint_m)
@@ -86,8 +80,8 @@ bool approachIsClear(const core::Pose2D& pose, const core::Pose2D& goal,
     // Skip points far from the whole maneuver.
     if (distanceToSegment(pt, {0.0, 0.0}, {rel.x_m, rel.y_m}) > radius)
       continue;
-    for (const auto& p : poses) {
-      const Eigen::Vector2d local = core::transformPoint(core::inverse(p), pt);
+    for (const auto& footprint_T_base : poses) {
+      const Eigen::Vector2d local = core::transformPoint(footprint_T_base, pt);
       if (local.norm() > radius)
         continue;
       if (pointInInflatedPolygon(footprint_m, local, margin_m))

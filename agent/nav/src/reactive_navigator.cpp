@@ -156,6 +156,12 @@ struct ReactiveNavigator::Impl {
   int consecutive_exceptions = 0;
   int consecutive_emergency = 0;
   std::string last_exception;
+  // plannedPath() of the last log record, computed once per record (the agent asks for it
+  // every control cycle, the record only changes when MRPT is called).
+  mutable std::vector<core::Pose2D> planned_path;
+  mutable bool path_stale = true;
+
+  std::vector<core::Pose2D> pathOfLastRecord() const;
 
   void feed(const core::Pose2D& target, bool is_final) {
     mrpt::nav::CAbstractNavigator::TNavigationParams np;
@@ -164,6 +170,7 @@ struct ReactiveNavigator::Impl {
     np.target.targetIsRelative = false;
     np.target.target_frame_id = "map";
     mrpt::Clock::setSimulatedTime(toMrptTime(rif.t_s));
+    path_stale = true;
     nav->navigate(&np);
     fed_target = target;
     fed_is_final = is_final;
@@ -354,6 +361,7 @@ void ReactiveNavigator::navigateTo(const core::Pose2D& target_odom) {
 void ReactiveNavigator::cancel() {
   Impl& d = *impl_;
   d.active = false;
+  d.path_stale = true;
   try {
     mrpt::Clock::setSimulatedTime(toMrptTime(d.rif.t_s));
     d.nav->cancel();
@@ -380,6 +388,7 @@ NavStep ReactiveNavigator::step() {
       d.feed(c, is_final);
     d.rif.clearStepOutput();
     mrpt::Clock::setSimulatedTime(toMrptTime(d.rif.t_s));
+    d.path_stale = true;
     d.nav->navigationStep();
     d.consecutive_exceptions = 0;
   } catch (const std::exception& e) {
@@ -399,6 +408,7 @@ NavStep ReactiveNavigator::step() {
     out.kind = NavStep::Kind::failed;
     out.reason = reason;
     d.active = false;
+    d.path_stale = true;
     try {
       d.nav->cancel();  // pitfall 4: stop now, not on the next step
     } catch (const std::exception&) {
@@ -431,21 +441,29 @@ NavStep ReactiveNavigator::step() {
 }
 
 std::vector<core::Pose2D> ReactiveNavigator::plannedPath() const {
-  std::vector<core::Pose2D> path;
   const Impl& d = *impl_;
   if (!d.active)
-    return path;
+    return {};
+  if (d.path_stale) {
+    d.planned_path = d.pathOfLastRecord();
+    d.path_stale = false;
+  }
+  return d.planned_path;
+}
+
+std::vector<core::Pose2D> ReactiveNavigator::Impl::pathOfLastRecord() const {
+  std::vector<core::Pose2D> path;
   try {
     mrpt::nav::CLogFileRecord lr;
-    d.nav->getLastLogRecord(lr);
+    nav->getLastLogRecord(lr);
     const int sel = lr.nSelectedPTG;
     if (sel < 0 || sel >= static_cast<int>(lr.infoPerPTG.size()))
       return path;
-    const bool nop = sel == static_cast<int>(d.nav->getPTG_count());
+    const bool nop = sel == static_cast<int>(nav->getPTG_count());
     const int pi = nop ? lr.ptg_index_NOP : sel;
-    if (pi < 0 || pi >= static_cast<int>(d.nav->getPTG_count()))
+    if (pi < 0 || pi >= static_cast<int>(nav->getPTG_count()))
       return path;
-    const auto* ptg = d.nav->getPTG(static_cast<std::size_t>(pi));
+    const auto* ptg = nav->getPTG(static_cast<std::size_t>(pi));
     const auto& info = lr.infoPerPTG[static_cast<std::size_t>(sel)];
     const uint16_t k = nop ? lr.ptg_last_k_NOP : ptg->alpha2index(info.desiredDirection);
     double free_m = ptg->getRefDistance();

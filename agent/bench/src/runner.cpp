@@ -30,13 +30,17 @@ double threadCpuSeconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+/// True when the world point lies on the floor mark (a rectangle).
+bool onMark(const sim::FloorMark& m, const Eigen::Vector2d& point_m) {
+  const core::Pose2D mp{m.center_m.x(), m.center_m.y(), core::degToRad(m.yaw_deg)};
+  const Eigen::Vector2d local = core::transformPoint(core::inverse(mp), point_m);
+  return std::abs(local.x()) <= m.size_m.x() / 2 && std::abs(local.y()) <= m.size_m.y() / 2;
+}
+
 /// The floor mark containing the goal, if any (the paper's target area).
 const sim::FloorMark* goalMark(const sim::World& world) {
   for (const auto& m : world.floor_marks) {
-    const core::Pose2D mp{m.center_m.x(), m.center_m.y(), core::degToRad(m.yaw_deg)};
-    const Eigen::Vector2d local =
-        core::transformPoint(core::inverse(mp), {world.goal.x_m, world.goal.y_m});
-    if (std::abs(local.x()) <= m.size_m.x() / 2 && std::abs(local.y()) <= m.size_m.y() / 2) {
+    if (onMark(m, {world.goal.x_m, world.goal.y_m})) {
       return &m;
     }
   }
@@ -181,9 +185,7 @@ TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
   r.collided = simulator.collided();
   bool inside = r.posError() <= 0.10;
   if (const sim::FloorMark* m = goalMark(world)) {
-    const core::Pose2D mp{m->center_m.x(), m->center_m.y(), core::degToRad(m->yaw_deg)};
-    const Eigen::Vector2d local = core::transformPoint(core::inverse(mp), {truth.x_m, truth.y_m});
-    inside = std::abs(local.x()) <= m->size_m.x() / 2 && std::abs(local.y()) <= m->size_m.y() / 2;
+    inside = onMark(*m, {truth.x_m, truth.y_m});
   }
   r.success = r.final_state == "arrived" && !r.collided && inside;
   if (r.success) {

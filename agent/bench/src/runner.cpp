@@ -94,17 +94,30 @@ TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
 
   const auto t_run = WallClock::now();
   const double cpu_run = threadCpuSeconds();
+  // A frame with its image rendered now (stamp, joints and view of this instant), for the
+  // clicked frame and the goal refiner's moments; rendering is not counted in the cycle.
+  auto renderedNow = [&](std::uint64_t frame_id) {
+    agent::CameraFrame f;
+    f.frame_id = frame_id;
+    f.stamp_s = simulator.time_s();
+    f.joints_deg = simulator.joints();
+    f.bgr = simulator.renderNow();
+    return f;
+  };
   auto cycle = [&]() {
     simulator.step(dt);
+    std::optional<agent::CameraFrame> frame = simulator.takeFrame();
+    if (frame && frame->bgr.empty() && controller.wantsFrameImage())
+      frame = renderedNow(frame->frame_id);
     const auto c0 = WallClock::now();
     const double cpu0 = threadCpuSeconds();
     if (auto o = simulator.latestOdometry())
       controller.onOdometry(*o);
     if (auto s = simulator.takeScan())
       controller.onScan(*s);
-    if (auto f = simulator.takeFrame()) {
-      controller.onFrame(*f);
-      latest_frame = f->frame_id;
+    if (frame) {
+      controller.onFrame(*frame);
+      latest_frame = frame->frame_id;
     }
     const nav::VelocityCommand cmd = controller.tick();
     r.cycle_cpu_times_s.push_back(threadCpuSeconds() - cpu0);
@@ -132,6 +145,8 @@ TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
   } else if (!latest_frame) {
     r.reason = "no camera frame";
   } else {
+    // The operator clicks on the latest frame, seen now (the robot is at rest).
+    controller.onFrame(renderedNow(*latest_frame));
     nav::ClickGoal click;
     click.goal_id = static_cast<std::uint64_t>(trial_index) + 1;
     click.frame_id = *latest_frame;
@@ -160,6 +175,7 @@ TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
     end_time = simulator.time_s();
     const nav::NavStatusInfo st = controller.status();
     r.final_state = nav::navStateName(st.state);
+    r.goal_refinements = st.goal_refinements;
     if (st.state == nav::NavState::failed) {
       r.reason = "failed: " + st.reason;
     } else if (st.state != nav::NavState::arrived) {
@@ -258,6 +274,7 @@ nlohmann::json toJson(const sim::World& world, const std::string& robot_file,
                    {"collided", t.collided},
                    {"success", t.success},
                    {"reason", t.reason},
+                   {"goal_refinements", t.goal_refinements},
                    {"final_state", t.final_state}});
   }
   j["trials"] = arr;

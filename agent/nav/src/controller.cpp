@@ -3,11 +3,15 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <deque>
 #include <exception>
 #include <utility>
 
+#include <opencv2/imgproc.hpp>
+
 #include "clickgo/nav/final_approach.hpp"
 #include "clickgo/nav/goal_pipeline.hpp"
+#include "clickgo/nav/goal_refiner.hpp"
 #include "clickgo/nav/localizer.hpp"
 #include "reactive_navigator.hpp"
 
@@ -60,6 +64,15 @@ struct Controller::Impl {
   FrameStore frames;
   std::optional<agent::LidarScan> scan;
   std::function<void(const NavStatusInfo&)> callback;
+  GoalRefiner refiner;
+  struct GreyFrame {
+    std::uint64_t frame_id = 0;
+    double stamp_s = 0.0;
+    core::JointValues joints_deg;
+    cv::Mat grey;
+  };
+  std::deque<GreyFrame> grey_frames;  // the last few frames with images, for clicks
+  static constexpr std::size_t kGreyFrames = 8;
 
   NavStatusInfo status;
   Phase phase = Phase::reactive;
@@ -154,7 +167,8 @@ struct Controller::Impl {
           lc.use_scan_matching = config.use_scan_matching;
           return lc;
         }()),
-        approach(limitsFor(robot, config)) {
+        approach(limitsFor(robot, config)),
+        refiner(rig) {
     if (config.navigator_ini.empty())
       config.navigator_ini = CLICKGO_NAV_DEFAULT_INI;
     navigator =
@@ -196,8 +210,10 @@ struct Controller::Impl {
     if (!r.accepted)
       return r;
     navigator->cancel();
+    refiner.stop();
     status.goal_id = goal_id;
     status.goal_odom = r.goal_odom;
+    status.goal_refinements = 0;
     has_goal = true;
     phase = Phase::reactive;
     approach.reset();
@@ -220,6 +236,7 @@ struct Controller::Impl {
 
   void finish(NavState s, const std::string& reason) {
     navigator->cancel();
+    refiner.stop();
     has_goal = false;
     setState(s, reason);
   }
@@ -237,6 +254,57 @@ struct Controller::Impl {
         p = core::transformPoint(now_T_scan, p);
     }
     return pts;
+  }
+
+  /// Lidar obstacles in the odometry frame (for the refiner's floor masks).
+  std::vector<Eigen::Vector2d> obstaclesOdom() const {
+    std::vector<Eigen::Vector2d> pts;
+    if (!scan)
+      return pts;
+    pts = scanPointsInBase(*scan);
+    const core::Pose2D scan_pose = localizer.poseAt(scan->stamp_s).value_or(localizer.pose());
+    for (auto& p : pts)
+      p = core::transformPoint(scan_pose, p);
+    return pts;
+  }
+
+  /// Engages the refiner on an accepted click when the clicked frame's image is kept.
+  void startRefiner(std::uint64_t frame_id) {
+    if (!config.refine_goal)
+      return;
+    for (const GreyFrame& f : grey_frames) {
+      if (f.frame_id != frame_id)
+        continue;
+      const auto pose = localizer.poseAt(f.stamp_s);
+      if (!pose)
+        return;
+      RefinerView v{f.grey, *pose, f.joints_deg, obstaclesOdom()};
+      if (refiner.start(v, {status.goal_odom.x_m, status.goal_odom.y_m}))
+        spdlog::debug("goal refiner engaged for goal {}", status.goal_id);
+      return;
+    }
+  }
+
+  /// A frame with an image while a refinement is due: match and move the goal.
+  void refineWith(const agent::CameraFrame& frame, const cv::Mat& grey) {
+    if (!has_goal || status.state != NavState::navigating)
+      return;
+    const double dist = distanceToGoal();
+    if (!refiner.due(dist))
+      return;
+    const auto pose = localizer.poseAt(frame.stamp_s);
+    if (!pose)
+      return;
+    RefinerView v{grey, *pose, frame.joints_deg, obstaclesOdom()};
+    const auto r = refiner.refine(v, {status.goal_odom.x_m, status.goal_odom.y_m}, dist);
+    if (!r)
+      return;
+    status.goal_odom.x_m = r->goal_odom.x();
+    status.goal_odom.y_m = r->goal_odom.y();
+    status.goal_refinements = refiner.refinements();
+    best_distance_m = std::min(best_distance_m, distanceToGoal());
+    if (phase == Phase::reactive && !detour_active)
+      navigator->navigateTo(status.goal_odom);
   }
 
   VelocityCommand tick() {
@@ -400,11 +468,39 @@ void Controller::onScan(const agent::LidarScan& scan) {
 
 void Controller::onFrame(const agent::CameraFrame& frame) {
   impl_->frames.add(frame.frame_id, FrameInfo{frame.stamp_s, frame.joints_deg});
+  if (!impl_->config.refine_goal || frame.bgr.empty() || frame.bgr.type() != CV_8UC3 ||
+      !std::isfinite(frame.stamp_s)) {
+    return;
+  }
+  try {
+    Impl::GreyFrame g{frame.frame_id, frame.stamp_s, frame.joints_deg, {}};
+    cv::cvtColor(frame.bgr, g.grey, cv::COLOR_BGR2GRAY);
+    impl_->refineWith(frame, g.grey);
+    impl_->grey_frames.push_back(std::move(g));
+    while (impl_->grey_frames.size() > Impl::kGreyFrames)
+      impl_->grey_frames.pop_front();
+  } catch (const std::exception& e) {
+    spdlog::warn("goal refiner failed: {}", e.what());
+  }
+}
+
+bool Controller::wantsFrameImage() const {
+  return impl_->config.refine_goal && impl_->has_goal &&
+         impl_->status.state == NavState::navigating &&
+         impl_->refiner.due(impl_->distanceToGoal());
 }
 
 GoalResult Controller::submitClick(const ClickGoal& goal) {
   const GoalResult r = evaluateClick(goal, impl_->context());
-  return impl_->start(goal.goal_id, r);
+  GoalResult out = impl_->start(goal.goal_id, r);
+  if (out.accepted) {
+    try {
+      impl_->startRefiner(goal.frame_id);
+    } catch (const std::exception& e) {
+      spdlog::warn("goal refiner failed: {}", e.what());
+    }
+  }
+  return out;
 }
 
 GoalResult Controller::submitGoalOdom(std::uint64_t goal_id, const core::Pose2D& goal_odom,

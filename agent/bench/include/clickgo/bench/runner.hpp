@@ -43,6 +43,7 @@ struct TrialResult {
   double wall_time_s = 0.0;               ///< wall time of the run (without the navigator's init)
   double cpu_time_s = 0.0;                ///< thread CPU time of the run (without the init)
   double init_time_s = 0.0;               ///< wall time of the controller construction
+  int goal_refinements = 0;               ///< goal refined from closer frames (far clicks)
   double posError() const;
 };
 

@@ -46,6 +46,7 @@ struct NavStatusInfo {
   std::string reason;
   core::Pose2D goal_odom;
   double distance_left_m = 0.0;
+  int goal_refinements = 0;  ///< times the goal was refined from a closer frame (this goal)
 };
 
 struct VelocityCommand {
@@ -61,6 +62,9 @@ struct ControllerConfig {
   double heading_tolerance_rad = 0.02;
   double lidar_stale_s = 0.5;  ///< no scan for this long: stop, reason "lidar stale"
   bool use_scan_matching = true;
+  /// Refine far clicked goals (>= 2.5 m) from closer frames while driving (goal_refiner.hpp);
+  /// needs frames with images (onFrame) at the clicked frame and as the robot gets closer.
+  bool refine_goal = true;
 };
 
 class Controller {
@@ -77,6 +81,9 @@ class Controller {
   /// Remembers the frame (id, stamp, joints) so clicks on it can be projected with the
   /// pose at its capture time (pose history).
   void onFrame(const agent::CameraFrame& frame);
+  /// True when the next frame given to onFrame should carry its image (a goal refinement is
+  /// due); a driver that renders on demand (the simulator) renders only then.
+  bool wantsFrameImage() const;
 
   // ----- operator input -----
   /// Projects and checks the click; on success starts navigating at once (the next tick()

@@ -228,7 +228,14 @@ struct AgentService::Impl {
       last = now;
       {
         std::lock_guard<std::mutex> lock(mutex);
-        iterate(dt_sim);
+        try {
+          iterate(dt_sim);
+        } catch (const std::exception& e) {
+          // Nothing may end this thread (std::terminate): hold the robot still and go on.
+          spdlog::error("control iteration failed: {}", e.what());
+          simulator.commandVelocity(0.0, 0.0);
+          commanded_v = commanded_w = 0.0;
+        }
       }
       next_wake += kControlPeriodS;
       if (next_wake < steady.now_s()) {

@@ -124,3 +124,37 @@ TEST(GoalRefiner, MatchShiftIsFoundInSyntheticOrthophotos) {
 
 }  // namespace
 }  // namespace clickgo::nav::test
+
+namespace clickgo::nav::test {
+namespace {
+
+TEST(GoalRefiner, ControllerRefinesAFarClickWhileDriving) {
+  // Realistic noise (this seed's camera is off by about 20 cm at 5 m), every frame rendered.
+  SimRig rig(world("far_goal"), sim::NoiseKind::realistic, 1000004, true);
+  for (int i = 0; i < 10; ++i)
+    rig.cycle();
+  ASSERT_TRUE(rig.last_frame.has_value());
+  const Eigen::Vector2d truth{rig.world_def.goal.x_m, rig.world_def.goal.y_m};
+  const auto px = rig.simulator.truePixelOf(truth);
+  ASSERT_TRUE(px.has_value());
+  ClickGoal click;
+  click.goal_id = 1;
+  click.frame_id = rig.last_frame->frame_id;
+  click.pixel = *px;
+  const GoalResult g = rig.controller.submitClick(click);
+  ASSERT_TRUE(g.accepted) << g.message;
+  const core::Pose2D raw_world = core::compose(rig.world_def.start, g.goal_odom);
+  const double raw_err = std::hypot(raw_world.x_m - truth.x(), raw_world.y_m - truth.y());
+  ASSERT_GT(raw_err, 0.08) << "this seed's camera bias should matter at 5 m";
+  EXPECT_FALSE(rig.controller.wantsFrameImage()) << "nothing due at 5 m";
+
+  EXPECT_EQ(rig.runUntilDone(60.0), NavState::arrived) << rig.controller.status().reason;
+  EXPECT_GE(rig.controller.status().goal_refinements, 2);
+  const core::Pose2D end = rig.simulator.truePose();
+  const double end_err = std::hypot(end.x_m - truth.x(), end.y_m - truth.y());
+  EXPECT_LT(end_err, 0.5 * raw_err) << "raw " << raw_err << " m, at the end " << end_err << " m";
+  EXPECT_FALSE(rig.simulator.collided());
+}
+
+}  // namespace
+}  // namespace clickgo::nav::test

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "clickgo/nav/controller.hpp"
+#include "clickgo/nav/goal_refiner.hpp"
 
 namespace clickgo::bench {
 
@@ -145,8 +146,13 @@ TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
   } else if (!latest_frame) {
     r.reason = "no camera frame";
   } else {
-    // The operator clicks on the latest frame, seen now (the robot is at rest).
-    controller.onFrame(renderedNow(*latest_frame));
+    // The operator clicks on the latest frame, seen now (the robot is at rest); its image is
+    // rendered only when the goal refiner can use it (far clicks: rendering is slow).
+    const core::Pose2D at = simulator.truePose();
+    if (std::hypot(goal_xy.x() - at.x_m, goal_xy.y() - at.y_m) >=
+        nav::RefinerConfig{}.min_click_distance_m - 0.3) {
+      controller.onFrame(renderedNow(*latest_frame));
+    }
     nav::ClickGoal click;
     click.goal_id = static_cast<std::uint64_t>(trial_index) + 1;
     click.frame_id = *latest_frame;

@@ -5,6 +5,8 @@
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 
+#include <cstdlib>
+#include <cstring>
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <memory>
@@ -26,7 +28,17 @@ void routeFastDdsLog() {
     consumer->stderr_threshold(dds::Log::Kind::Info);  // everything it prints goes to stderr
     dds::Log::ClearConsumers();
     dds::Log::RegisterConsumer(std::move(consumer));
-    dds::Log::SetVerbosity(dds::Log::Kind::Warning);
+    // Fast DDS warns about recoverable conditions an operator cannot act on (a busy reader's
+    // shared-memory buffer reused, a dead process's port reset). Errors only by default;
+    // CLICKGO_DDS_LOG=warning or =info shows more.
+    const char* level = std::getenv("CLICKGO_DDS_LOG");
+    dds::Log::Kind kind = dds::Log::Kind::Error;
+    if (level != nullptr && std::strcmp(level, "warning") == 0) {
+      kind = dds::Log::Kind::Warning;
+    } else if (level != nullptr && std::strcmp(level, "info") == 0) {
+      kind = dds::Log::Kind::Info;
+    }
+    dds::Log::SetVerbosity(kind);
   });
 }
 

@@ -12,9 +12,6 @@
 namespace clickgo::console {
 
 namespace {
-double systemNow() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
 
 std::string makeConsoleId() {
   std::random_device rd;
@@ -58,7 +55,7 @@ struct DdsBridge::RobotLink {
 DdsBridge::DdsBridge(BridgeOptions options, ClockFn clock, QObject* parent)
     : QObject(parent),
       options_(std::move(options)),
-      clock_(clock ? std::move(clock) : ClockFn(systemNow)),
+      clock_(clock ? std::move(clock) : ClockFn(transport::wireNow_s)),
       hb_(makeConsoleId()) {
   registerConsoleMetaTypes();
 }

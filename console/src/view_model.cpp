@@ -7,12 +7,6 @@
 
 namespace clickgo::console {
 
-namespace {
-double systemNow() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-}  // namespace
-
 void registerConsoleMetaTypes() {
   static const bool done = [] {
     qRegisterMetaType<ShownFrame>("clickgo::console::ShownFrame");
@@ -35,7 +29,9 @@ const char* modeName(Mode m) {
 }
 
 ConsoleViewModel::ConsoleViewModel(ClockFn clock, ViewModelOptions options, QObject* parent)
-    : QObject(parent), clock_(clock ? std::move(clock) : ClockFn(systemNow)), options_(options) {
+    : QObject(parent),
+      clock_(clock ? std::move(clock) : ClockFn(transport::wireNow_s)),
+      options_(options) {
   registerConsoleMetaTypes();
   first_seen_s_ = clock_();
   timer_.setInterval(50);

@@ -29,10 +29,7 @@ namespace {
 /// Local wall clock: system seconds (wire stamps).
 class SystemClock final : public agent::Clock {
  public:
-  double now_s() const override {
-    return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
-        .count();
-  }
+  double now_s() const override { return transport::wireNow_s(); }
 };
 
 constexpr double kControlPeriodS = 0.01;   // wall time between control iterations

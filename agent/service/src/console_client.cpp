@@ -16,7 +16,7 @@ std::chrono::duration<double> seconds(double s) {
 }  // namespace
 
 double ConsoleClient::wallNow() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  return transport::wireNow_s();
 }
 
 ConsoleClient::ConsoleClient(const ConsoleClientOptions& options) : options_(options) {

@@ -5,6 +5,7 @@
 ///
 /// Stamps are seconds on the sender's clock (system clock, Unix epoch) unless noted.
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -13,6 +14,11 @@
 #include "clickgo/core/types.hpp"
 
 namespace clickgo::transport {
+
+/// @brief Now on the wire clock: system clock, seconds since the Unix epoch (every stamp_s).
+inline double wireNow_s() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
 
 /// clickgo/robots (default partition): who is on the domain.
 struct RobotAnnouncement {
@@ -61,12 +67,12 @@ struct Scan {
 struct NavStatus {
   double stamp_s = 0.0;
   std::uint64_t goal_id = 0;
-  std::string state;   ///< idle navigating aligning arrived failed cancelled suspended
-  std::string reason;  ///< words for the operator; empty if none
-  std::string refusal; ///< SPEC refusal code when a goal or command was refused, else empty
-  core::Pose2D goal;   ///< odometry frame
+  std::string state;    ///< idle navigating aligning arrived failed cancelled suspended
+  std::string reason;   ///< words for the operator; empty if none
+  std::string refusal;  ///< SPEC refusal code when a goal or command was refused, else empty
+  core::Pose2D goal;    ///< odometry frame
   double distance_left_m = 0.0;
-  std::string mode;    ///< "click" or "joystick"
+  std::string mode;  ///< "click" or "joystick"
 };
 
 /// clickgo/path: the planned path (odometry frame).
@@ -98,7 +104,13 @@ struct CmdGoal {
 
 /// clickgo/cmd_control.
 struct CmdControl {
-  enum class Command : std::uint8_t { stop = 0, cancel = 1, resume = 2, set_mode = 3, set_joints = 4 };
+  enum class Command : std::uint8_t {
+    stop = 0,
+    cancel = 1,
+    resume = 2,
+    set_mode = 3,
+    set_joints = 4
+  };
   double stamp_s = 0.0;
   std::uint64_t seq = 0;
   Command command = Command::stop;

@@ -13,6 +13,7 @@
 #include "clickgo/console/gamepad_input.hpp"
 #include "clickgo/console/main_window.hpp"
 #include "clickgo/console/view_model.hpp"
+#include "clickgo/transport/shutdown.hpp"
 
 // Resources of a static library are registered by hand (outside any namespace).
 static void initConsoleResources() {
@@ -119,6 +120,16 @@ int runConsole(int argc, char** argv) {
   if (quit_after_s > 0.0) {
     QTimer::singleShot(static_cast<int>(quit_after_s * 1000.0), &app, &QApplication::quit);
   }
+  // SIGINT/SIGTERM (a session ending, a supervisor, scripts/demo.sh): leave the event loop and
+  // tear DDS down like a closed window does, so that no shared-memory file outlives us.
+  transport::installShutdownHandlers();
+  QTimer shutdown_poll;
+  QObject::connect(&shutdown_poll, &QTimer::timeout, &app, [] {
+    if (transport::shutdownRequested()) {
+      QApplication::quit();
+    }
+  });
+  shutdown_poll.start(100);
   const int rc = app.exec();
   vm.releaseAllKeys();
   bridge.stop();  // sends a zero command, deletes the DDS entities, joins the thread

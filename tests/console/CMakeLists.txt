@@ -19,3 +19,12 @@ target_compile_definitions(test_console PRIVATE
 gtest_discover_tests(test_console
   PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" LABELS console
   DISCOVERY_TIMEOUT 60)
+
+# The real clickgo-console binary: SIGTERM / SIGINT end it cleanly.
+add_executable(test_console_process test_console_process.cpp)
+target_link_libraries(test_console_process PRIVATE GTest::gtest_main clickgo_warnings)
+target_compile_definitions(test_console_process PRIVATE
+  CLICKGO_CONSOLE_BIN="$<TARGET_FILE:clickgo-console>")
+add_dependencies(test_console_process clickgo-console)
+gtest_discover_tests(test_console_process PROPERTIES LABELS console TIMEOUT 60
+  DISCOVERY_TIMEOUT 60)

@@ -1,4 +1,5 @@
 # Test tiers, one folder per area. Each registers its tests with gtest_discover_tests.
+add_subdirectory(support)
 clickgo_add_subdirectory_if_present(core)
 clickgo_add_subdirectory_if_present(transport)
 clickgo_add_subdirectory_if_present(sim)

@@ -1,15 +1,9 @@
 #include "agent_test_util.hpp"
 
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
-#include <fstream>
-#include <set>
-#include <sstream>
+#include <cstdlib>
 #include <thread>
 
 #include "clickgo/core/projection.hpp"
@@ -61,10 +55,6 @@ std::optional<core::Pixel> pixelOf(const transport::RobotDescription& descriptio
   return hit.pixel;
 }
 
-double steadyNow() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
 double waitUntil(const std::function<bool()>& pred, double timeout_s, double poll_s) {
   const double start = steadyNow();
   while (true) {
@@ -79,86 +69,9 @@ double waitUntil(const std::function<bool()>& pred, double timeout_s, double pol
 }
 
 Child spawn(const std::vector<std::string>& argv, const std::string& stdout_file) {
-  Child c;
-  std::vector<char*> args;
-  for (const auto& a : argv) {
-    args.push_back(const_cast<char*>(a.c_str()));
-  }
-  args.push_back(nullptr);
-  c.pid = fork();
-  if (c.pid == 0) {
-    if (!stdout_file.empty()) {
-      const int fd = open(stdout_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (fd >= 0) {
-        dup2(fd, STDOUT_FILENO);
-        close(fd);
-      }
-    }
-    setenv("SKIP_DEFAULT_XML", "1", 1);
-    execv(args[0], args.data());
-    _exit(127);
-  }
-  return c;
-}
-
-Child::~Child() {
-  if (pid > 0) {
-    kill(pid, SIGKILL);
-    waitpid(pid, nullptr, 0);
-  }
-}
-
-int Child::waitExit(double timeout_s) {
-  const double start = steadyNow();
-  while (steadyNow() - start < timeout_s) {
-    int status = 0;
-    const pid_t r = waitpid(pid, &status, WNOHANG);
-    if (r == pid) {
-      pid = -1;
-      if (WIFEXITED(status)) {
-        return WEXITSTATUS(status);
-      }
-      return 128 + WTERMSIG(status);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return -1;
-}
-
-int Child::signalAndWait(int sig, double timeout_s) {
-  if (pid <= 0) {
-    return -1;
-  }
-  kill(pid, sig);
-  const int code = waitExit(timeout_s);
-  if (code < 0 && pid > 0) {
-    kill(pid, SIGKILL);
-    waitExit(5.0);
-  }
-  return code;
-}
-
-std::vector<std::string> shmFilesOf(pid_t pid) {
-  std::set<std::string> files;
-  std::ifstream maps("/proc/" + std::to_string(pid) + "/maps");
-  std::string line;
-  while (std::getline(maps, line)) {
-    const auto at = line.find("/dev/shm/");
-    if (at != std::string::npos) {
-      std::string path = line.substr(at);
-      const auto deleted = path.find(" (deleted)");
-      if (deleted != std::string::npos) {
-        path = path.substr(0, deleted);
-      }
-      files.insert(path);
-    }
-  }
-  return {files.begin(), files.end()};
-}
-
-bool fileExists(const std::string& path) {
-  struct stat st {};
-  return stat(path.c_str(), &st) == 0;
+  test_support::SpawnOptions o;
+  o.stdout_file = stdout_file;
+  return test_support::spawn(argv, o);
 }
 
 }  // namespace clickgo::service::test

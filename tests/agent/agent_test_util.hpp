@@ -11,6 +11,7 @@
 #include "clickgo/core/types.hpp"
 #include "clickgo/service/agent_options.hpp"
 #include "clickgo/transport/messages.hpp"
+#include "process_util.hpp"
 
 namespace clickgo::service::test {
 
@@ -31,25 +32,11 @@ std::optional<core::Pixel> pixelOf(const transport::RobotDescription& descriptio
 /// Polls pred every poll_s until true or timeout; returns seconds waited or -1 on timeout.
 double waitUntil(const std::function<bool()>& pred, double timeout_s, double poll_s = 0.002);
 
-double steadyNow();
-
+using test_support::Child;
+using test_support::fileExists;
+using test_support::shmFilesOf;
+using test_support::steadyNow;
 /// A child process; stdout goes to stdout_file when given.
-struct Child {
-  Child() = default;
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-  Child(Child&& other) noexcept : pid(other.pid) { other.pid = -1; }
-  /// Kills (SIGKILL) and reaps a child still running, so a failed test never hangs on it.
-  ~Child();
-  pid_t pid = -1;
-  /// Sends sig and waits; returns the exit status (exit code, or 128 + signal).
-  int signalAndWait(int sig, double timeout_s = 20.0);
-  int waitExit(double timeout_s);
-};
 Child spawn(const std::vector<std::string>& argv, const std::string& stdout_file = {});
-
-/// The /dev/shm files a process has mapped (Fast DDS segments, ports, semaphores).
-std::vector<std::string> shmFilesOf(pid_t pid);
-bool fileExists(const std::string& path);
 
 }  // namespace clickgo::service::test

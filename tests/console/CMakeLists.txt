@@ -22,7 +22,8 @@ gtest_discover_tests(test_console
 
 # The real clickgo-console binary: SIGTERM / SIGINT end it cleanly.
 add_executable(test_console_process test_console_process.cpp)
-target_link_libraries(test_console_process PRIVATE GTest::gtest_main clickgo_warnings)
+target_link_libraries(test_console_process PRIVATE clickgo_test_process GTest::gtest_main
+  clickgo_warnings)
 target_compile_definitions(test_console_process PRIVATE
   CLICKGO_CONSOLE_BIN="$<TARGET_FILE:clickgo-console>")
 add_dependencies(test_console_process clickgo-console)

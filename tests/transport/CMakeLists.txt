@@ -8,7 +8,8 @@ add_executable(test_transport
   test_node.cpp
   test_process.cpp
   test_security.cpp)
-target_link_libraries(test_transport PRIVATE clickgo::transport GTest::gtest_main clickgo_warnings)
+target_link_libraries(test_transport PRIVATE clickgo::transport clickgo_test_process GTest::gtest_main
+  clickgo_warnings)
 target_compile_definitions(test_transport PRIVATE
   CLICKGO_TRANSPORT_PEER="$<TARGET_FILE:transport_peer>"
   CLICKGO_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../..")

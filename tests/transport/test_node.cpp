@@ -15,6 +15,7 @@
 #include <string>
 
 #include "clickgo/transport/shutdown.hpp"
+#include "process_util.hpp"
 #include "transport_test_util.hpp"
 
 namespace clickgo::transport {
@@ -161,25 +162,6 @@ TEST(Teardown, WritersAndReadersMayOutliveTheirNode) {
   reader.reset();
 }
 
-/// /dev/shm files this process maps (segments, port files, their semaphores).
-std::set<std::string> mappedShmFiles() {
-  std::set<std::string> files;
-  std::ifstream maps("/proc/self/maps");
-  std::string line;
-  while (std::getline(maps, line)) {
-    const auto pos = line.find("/dev/shm/");
-    if (pos != std::string::npos) {
-      std::string path = line.substr(pos);
-      const auto del = path.find(" (deleted)");
-      if (del != std::string::npos) {
-        continue;  // already unlinked
-      }
-      files.insert(path);
-    }
-  }
-  return files;
-}
-
 TEST(Teardown, NoShmLeftoversAfterTheNodesAreDestroyed) {
   if (!std::filesystem::is_directory("/dev/shm")) {
     GTEST_SKIP() << "no /dev/shm on this machine";
@@ -195,11 +177,11 @@ TEST(Teardown, NoShmLeftoversAfterTheNodesAreDestroyed) {
     VideoFrame frame;
     frame.jpeg.assign(100000, 0x55);
     ASSERT_TRUE(writeUntilReceived(*writer, frame, box));
-    ours = mappedShmFiles();
+    ours = test_support::shmFilesOf(::getpid());
     // The nodes exchanged data over SHM, so this process must map some segments.
     ASSERT_FALSE(ours.empty()) << "no Fast DDS shared memory mapped: SHM transport not used?";
   }
-  EXPECT_TRUE(mappedShmFiles().empty());
+  EXPECT_TRUE(test_support::shmFilesOf(::getpid()).empty());
   for (const auto& f : ours) {
     EXPECT_FALSE(std::filesystem::exists(f)) << f << " left behind";
   }

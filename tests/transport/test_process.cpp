@@ -15,6 +15,7 @@
 #include <set>
 #include <string>
 
+#include "process_util.hpp"
 #include "transport_test_util.hpp"
 
 extern char** environ;
@@ -25,19 +26,6 @@ namespace {
 using test::loopbackOptions;
 using test::Mailbox;
 using test::waitUntil;
-
-std::set<std::string> mappedShm(pid_t pid) {
-  std::set<std::string> files;
-  std::ifstream maps("/proc/" + std::to_string(pid) + "/maps");
-  std::string line;
-  while (std::getline(maps, line)) {
-    const auto pos = line.find("/dev/shm/");
-    if (pos != std::string::npos && line.find(" (deleted)") == std::string::npos) {
-      files.insert(line.substr(pos));
-    }
-  }
-  return files;
-}
 
 /// The peer process; killed on destruction if still running.
 class Peer {
@@ -95,8 +83,8 @@ TEST(Process, AKilledPeerIsNoticed) {
   Peer peer(test::kDomainBase + 30, "peer_1");
   ASSERT_GT(peer.pid(), 0);
   ASSERT_TRUE(waitUntil([&] { return watch.streaming(); }, 5.0));
-  const auto child_files = mappedShm(peer.pid());
-  const auto our_files = mappedShm(::getpid());
+  const auto child_files = test_support::shmFilesOf(peer.pid());
+  const auto our_files = test_support::shmFilesOf(::getpid());
   const int status = peer.stop(SIGKILL);
   EXPECT_TRUE(WIFSIGNALED(status));
   // cmd_velocity: deadline (0.2 s) then liveliness (0.5 s lease); robots: the 1 s lease.
@@ -131,8 +119,8 @@ TEST(Process, ACleanStopIsNoticedAndLeavesNoShmFiles) {
   Peer peer(test::kDomainBase + 31, "peer_2");
   ASSERT_GT(peer.pid(), 0);
   ASSERT_TRUE(waitUntil([&] { return watch.streaming(); }, 5.0));
-  const auto child_files = mappedShm(peer.pid());
-  const auto our_files = mappedShm(::getpid());
+  const auto child_files = test_support::shmFilesOf(peer.pid());
+  const auto our_files = test_support::shmFilesOf(::getpid());
   ASSERT_FALSE(child_files.empty());
   const int status = peer.stop(SIGTERM);
   ASSERT_TRUE(WIFEXITED(status)) << "SIGTERM must be handled";

@@ -1,0 +1,101 @@
+#include "process_util.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <thread>
+
+namespace clickgo::test_support {
+
+double steadyNow() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+Child spawn(const std::vector<std::string>& argv, const SpawnOptions& options) {
+  std::vector<char*> args;
+  for (const auto& a : argv) {
+    args.push_back(const_cast<char*>(a.c_str()));
+  }
+  args.push_back(nullptr);
+  Child c;
+  c.pid = fork();
+  if (c.pid == 0) {
+    if (!options.stdout_file.empty() || options.quiet) {
+      const std::string out = options.stdout_file.empty() ? "/dev/null" : options.stdout_file;
+      const int fd = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd >= 0) {
+        dup2(fd, STDOUT_FILENO);
+        if (options.quiet) {
+          dup2(fd, STDERR_FILENO);
+        }
+        close(fd);
+      }
+    }
+    setenv("SKIP_DEFAULT_XML", "1", 1);
+    for (const auto& [name, value] : options.env) {
+      setenv(name.c_str(), value.c_str(), 1);
+    }
+    execv(args[0], args.data());
+    _exit(127);
+  }
+  return c;
+}
+
+Child::~Child() {
+  if (pid > 0) {
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+  }
+}
+
+int Child::waitExit(double timeout_s) {
+  const double start = steadyNow();
+  while (steadyNow() - start < timeout_s) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      pid = -1;
+      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return -1;
+}
+
+int Child::signalAndWait(int sig, double timeout_s) {
+  if (pid <= 0) {
+    return -1;
+  }
+  kill(pid, sig);
+  const int code = waitExit(timeout_s);
+  if (code < 0 && pid > 0) {
+    kill(pid, SIGKILL);
+    waitExit(5.0);
+  }
+  return code;
+}
+
+std::set<std::string> shmFilesOf(pid_t pid) {
+  std::set<std::string> files;
+  std::ifstream maps("/proc/" + std::to_string(pid) + "/maps");
+  std::string line;
+  while (std::getline(maps, line)) {
+    const auto at = line.find("/dev/shm/");
+    if (at != std::string::npos && line.find(" (deleted)") == std::string::npos) {
+      files.insert(line.substr(at));
+    }
+  }
+  return files;
+}
+
+bool fileExists(const std::string& path) {
+  struct stat st {};
+  return stat(path.c_str(), &st) == 0;
+}
+
+}  // namespace clickgo::test_support

@@ -110,6 +110,7 @@ sample() {
 # 1.5-2.5 m ahead and press Enter; wait for the goal to end (or 30 s), now and then cancel one
 # early (Esc) or take over with the arrows while it drives.
 cycle=0
+not_sent=0
 while [ $(($(date +%s) - start_s)) -lt "$seconds" ]; do
   kill -0 "$agent_pid" 2>/dev/null || { echo "soak.sh: the agent died" >&2; break; }
   kill -0 "$console_pid" 2>/dev/null || { echo "soak.sh: the console died" >&2; break; }
@@ -126,10 +127,12 @@ while [ $(($(date +%s) - start_s)) -lt "$seconds" ]; do
   case $((cycle % 10)) in
     7) sleep 2; xdotool key Escape ;;                                    # cancel early
     9) sleep 2; xdotool keydown Down; sleep 0.6; xdotool keyup Down ;;   # take over
-    *) for _ in $(seq 1 60); do
+    *) for i in $(seq 1 60); do
          sleep 0.5
-         grep '"event":"\(nav_state\|goal_refused\)"' "$out/agent.jsonl" | tail -n +$((before + 1)) |
-           grep -q '"state":"\(arrived\|failed\|cancelled\|idle\)"\|goal_refused' && break
+         news=$(grep '"event":"\(nav_state\|goal_refused\)"' "$out/agent.jsonl" | tail -n +$((before + 1)))
+         grep -q '"state":"\(arrived\|failed\|cancelled\|idle\)"\|goal_refused' <<<"$news" && break
+         # The console refused the cursor (a wall, too far): nothing reached the agent.
+         [ "$i" -ge 6 ] && [ -z "$news" ] && { not_sent=$((not_sent + 1)); break; }
        done ;;
   esac
   cycle=$((cycle + 1))
@@ -149,7 +152,7 @@ sleep 1
 shm_after=$(ls /dev/shm | wc -l)
 
 {
-  echo "soak: $(awk -v s=$((end_s - start_s)) 'BEGIN { printf "%.2f", s / 3600 }') h on $(basename "$world" .yaml), $cycle operator cycles"
+  echo "soak: $(awk -v s=$((end_s - start_s)) 'BEGIN { printf "%.2f", s / 3600 }') h on $(basename "$world" .yaml), $cycle operator cycles ($not_sent floor cursors refused by the console)"
   awk -F'\t' 'NR == 2 { a0 = $3; c0 = $5 } NR > 1 {
       n++; a = $3; c = $5; if ($3 > amax) amax = $3; if ($5 > cmax) cmax = $5
       acpu += $4; ccpu += $6; fps += $7; if ($7 < fmin || n == 1) fmin = $7

@@ -13,8 +13,7 @@
 namespace clickgo::test_support {
 
 double steadyNow() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 Child spawn(const std::vector<std::string>& argv, const SpawnOptions& options) {

@@ -25,7 +25,7 @@ inline agent::LidarScan wallScan(double wall_x_m, double stamp_s = 0.0, double s
   s.sensor_pose = {sx, 0.0, 0.0};
   s.ranges_m.resize(360);
   for (int i = 0; i < 360; ++i) {
-    const double a = s.angle_min_rad + i * s.angle_increment_rad;
+    const double a = s.angle_rad(static_cast<std::size_t>(i));
     const double dx = std::cos(a);
     const double gap = wall_x_m - sx;
     float r = std::numeric_limits<float>::quiet_NaN();

@@ -145,7 +145,7 @@ TEST(Worlds, TheGoalIsClickableFromTheStartExceptBehindTheWall) {
       ASSERT_TRUE(scan);
       std::vector<double> angles, ranges;
       for (std::size_t i = 0; i < scan->ranges_m.size(); ++i) {
-        angles.push_back(scan->angle_min_rad + static_cast<double>(i) * scan->angle_increment_rad);
+        angles.push_back(scan->angle_rad(i));
         ranges.push_back(scan->ranges_m[i]);
       }
       const core::LidarView view =

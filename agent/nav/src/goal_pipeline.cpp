@@ -64,7 +64,7 @@ std::optional<core::LidarView> viewFrom(const ClickContext& ctx, const core::Pos
   angles.reserve(s.ranges_m.size());
   ranges.reserve(s.ranges_m.size());
   for (std::size_t i = 0; i < s.ranges_m.size(); ++i) {
-    angles.push_back(s.angle_min_rad + static_cast<double>(i) * s.angle_increment_rad);
+    angles.push_back(s.angle_rad(i));
     ranges.push_back(static_cast<double>(s.ranges_m[i]));
   }
   const core::Pose2D target_T_scanbase = core::compose(core::inverse(base_pose), *scan_pose);

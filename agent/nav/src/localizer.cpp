@@ -10,21 +10,6 @@
 
 namespace clickgo::nav {
 
-std::vector<Eigen::Vector2d> scanPointsInBase(const agent::LidarScan& scan) {
-  std::vector<Eigen::Vector2d> out;
-  out.reserve(scan.ranges_m.size());
-  for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
-    const double r = scan.ranges_m[i];
-    if (!std::isfinite(r) || r <= 0.0 || r >= scan.range_max_m)
-      continue;
-    const double a = scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
-    if (!std::isfinite(a))
-      continue;
-    out.push_back(core::transformPoint(scan.sensor_pose, {r * std::cos(a), r * std::sin(a)}));
-  }
-  return out;
-}
-
 namespace {
 
 mrpt::poses::CPose2D toMrpt(const core::Pose2D& p) {

@@ -85,17 +85,7 @@ void VelocityGovernor::setObstaclePoints(std::vector<Eigen::Vector2d> points_m) 
 }
 
 void VelocityGovernor::setScan(const agent::LidarScan& scan) {
-  std::vector<Eigen::Vector2d> pts;
-  pts.reserve(scan.ranges_m.size());
-  for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
-    const double r = scan.ranges_m[i];
-    if (!std::isfinite(r) || r <= 0.0 || r >= scan.range_max_m) {
-      continue;
-    }
-    const double a = scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
-    pts.push_back(core::transformPoint(scan.sensor_pose, {r * std::cos(a), r * std::sin(a)}));
-  }
-  setObstaclePoints(std::move(pts));
+  setObstaclePoints(agent::scanPointsInBase(scan));
 }
 
 void VelocityGovernor::clearObstacles() {

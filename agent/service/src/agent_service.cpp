@@ -449,8 +449,7 @@ struct AgentService::Impl {
       s.ranges_m = scan->ranges_m;
       s.angles_rad.resize(scan->ranges_m.size());
       for (std::size_t i = 0; i < s.angles_rad.size(); ++i) {
-        s.angles_rad[i] = static_cast<float>(scan->angle_min_rad +
-                                             static_cast<double>(i) * scan->angle_increment_rad);
+        s.angles_rad[i] = static_cast<float>(scan->angle_rad(i));
       }
       scan_w->write(s);
     }

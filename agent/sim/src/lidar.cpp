@@ -26,7 +26,7 @@ agent::LidarScan castScan(const Scene& scene, const core::Pose2D& robot_pose,
   const double yaw0 = robot_pose.yaw_rad + scan.sensor_pose.yaw_rad;
   std::normal_distribution<double> noise(0.0, 1.0);
   for (int i = 0; i < beams; ++i) {
-    const double a = yaw0 + scan.angle_min_rad + i * scan.angle_increment_rad;
+    const double a = yaw0 + scan.angle_rad(static_cast<std::size_t>(i));
     double r = castRay(scene, origin, {std::cos(a), std::sin(a)}, config.z_m);
     if (sigma_m > 0.0) {
       r += sigma_m * noise(rng);  // drawn for every beam so the stream does not depend on hits

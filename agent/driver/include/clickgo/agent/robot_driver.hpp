@@ -5,6 +5,8 @@
 /// The simulator is the first implementation; real drivers (RPLidar through MRPT, V4L2,
 /// a ROS 2-compatible base) come later. Every stamp is on the driver's Clock.
 
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -33,7 +35,31 @@ struct LidarScan {
   std::vector<float> ranges_m;
   core::Pose2D sensor_pose;  ///< sensor in the base frame
   double sensor_z_m = 0.25;
+
+  /// Direction of beam i in the sensor frame.
+  double angle_rad(std::size_t i) const {
+    return angle_min_rad + static_cast<double>(i) * angle_increment_rad;
+  }
+  /// A real return: finite, positive and short of range_max_m (a finite beam angle, too).
+  bool isReturn(std::size_t i) const {
+    const double r = ranges_m[i];
+    return std::isfinite(r) && r > 0.0 && r < range_max_m && std::isfinite(angle_rad(i));
+  }
 };
+
+/// @brief The scan's real returns as points in the robot base frame (through sensor_pose).
+inline std::vector<Eigen::Vector2d> scanPointsInBase(const LidarScan& scan) {
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(scan.ranges_m.size());
+  for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
+    if (scan.isReturn(i)) {
+      const double r = scan.ranges_m[i];
+      const double a = scan.angle_rad(i);
+      out.push_back(core::transformPoint(scan.sensor_pose, {r * std::cos(a), r * std::sin(a)}));
+    }
+  }
+  return out;
+}
 
 /// @brief One camera frame with the joint values at capture.
 struct CameraFrame {

@@ -72,7 +72,6 @@ class Localizer {
   std::unique_ptr<Impl> impl_;
 };
 
-/// @brief Valid lidar returns as points in the robot base frame (scan's sensor pose).
-std::vector<Eigen::Vector2d> scanPointsInBase(const agent::LidarScan& scan);
+using agent::scanPointsInBase;  // (it lives beside LidarScan, in the driver interface)
 
 }  // namespace clickgo::nav

@@ -42,6 +42,12 @@ ParsedArgs parseAgentArgs(int argc, const char* const* argv) {
   app.add_flag("--log-json", o.log_json, "One JSON object per line on stdout for each event");
   app.add_option("--realtime-factor", o.realtime_factor, "Simulation speed (1 = real time)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--sim-noise", o.sim_noise,
+                 "Simulator noise: ideal (default) or realistic (camera calibration, joint, "
+                 "odometry and lidar errors of SPEC §2, as clickgo-bench --noise realistic)")
+      ->check(CLI::IsMember({"ideal", "realistic"}));
+  app.add_option("--sim-seed", o.sim_seed, "Seed of the realistic simulator noise (default 1)")
+      ->check(CLI::NonNegativeNumber);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

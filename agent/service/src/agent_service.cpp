@@ -59,6 +59,13 @@ std::string admissionCode(safety::Admission a) {
   return a == safety::Admission::no_link ? "no_link" : "stale_command";
 }
 
+sim::SimOptions simOptions(const AgentOptions& o) {
+  sim::SimOptions s;
+  s.noise = sim::parseNoiseKind(o.sim_noise);
+  s.seed = o.sim_seed;
+  return s;
+}
+
 bool isGoalActive(nav::NavState s) {
   return s == nav::NavState::navigating || s == nav::NavState::aligning;
 }
@@ -71,7 +78,7 @@ struct AgentService::Impl {
         log(out, o.log_json),
         robot(core::loadRobotConfig(o.robot_file)),
         world(sim::loadWorld(o.world_file)),
-        simulator(world, robot, sim::SimOptions{}),
+        simulator(world, robot, simOptions(o)),
         controller(simulator.clock(), robot, nav::ControllerConfig{navigatorConfig(o)}),
         supervisor(steady, wall, robot.footprint_m, safetyConfig(robot), &simulator.clock()),
         robot_id(o.robot_id.empty() ? robot.name : o.robot_id),

@@ -7,6 +7,15 @@
 // seconds with the simulator at 30 fps, and the video delivered (frames/s, size, latency).
 // Phase 2 runs the agent service in-process: click received -> first motion command, and
 // joystick stream stopped -> command zero / base stopped, over N trials each.
+//
+//   clickgo-agent-probe --accuracy N [--world FILE] [--noise ideal|realistic]
+//                       [--realtime-factor F]
+//
+// runs only the accuracy phase: N times, a fresh in-process agent on the world, a click (a
+// whole pixel, as a mouse gives) on the world's goal in the first frame, over DDS, and the
+// simulator's ground truth at "arrived": the whole chain of the product (video, click on a
+// frame, pose history, far-goal refinement from later frames, navigation) as the console uses
+// it, which clickgo-bench (no DDS, no JPEG) does not cover.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -20,12 +29,14 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
 #include <thread>
 
 #include "clickgo/core/projection.hpp"
 #include "clickgo/service/agent_service.hpp"
 #include "clickgo/service/console_client.hpp"
+#include "clickgo/sim/world.hpp"
 
 namespace {
 
@@ -111,12 +122,14 @@ std::string selfDir() {
 
 std::optional<clickgo::core::Pixel> pixelOf(const clickgo::transport::RobotDescription& d,
                                             const clickgo::transport::VideoFrame& f,
-                                            const Eigen::Vector2d& world_point) {
+                                            const Eigen::Vector2d& world_point,
+                                            const clickgo::core::Pose2D& world_start = {}) {
   const auto rig = d.robot.rig();
   const clickgo::core::Projector proj(rig.camera(), rig.baseToOptical(f.joints_deg),
                                       d.robot.max_range_m);
+  const clickgo::core::Pose2D base_in_world = clickgo::core::compose(world_start, f.odom_pose);
   const auto hit = proj.floorToPixel(
-      clickgo::core::transformPoint(clickgo::core::inverse(f.odom_pose), world_point));
+      clickgo::core::transformPoint(clickgo::core::inverse(base_in_world), world_point));
   if (!hit.ok()) {
     return std::nullopt;
   }
@@ -257,6 +270,97 @@ void phaseInProcess(const std::string& robot, const std::string& world, int tria
   j["stream_stopped_to_base_stopped_ms_max"] = 1000.0 * percentile(to_base_stopped, 1.0);
 }
 
+void phaseAccuracy(const std::string& robot, const std::string& world_file, int trials,
+                   int domain, double realtime_factor, const std::string& noise, Figures& fig) {
+  namespace cc = clickgo::core;
+  const clickgo::sim::World world = clickgo::sim::loadWorld(world_file);
+  if (!world.has_goal) {
+    throw std::runtime_error(world_file + ": the world has no goal to click on");
+  }
+  std::vector<double> err_m, dyaw_rad, time_s;
+  int arrived = 0, failed = 0, collided = 0;
+  for (int i = 0; i < trials; ++i) {
+    clickgo::service::AgentOptions o;
+    o.robot_file = robot;
+    o.world_file = world_file;
+    o.robot_id = "probeacc" + std::to_string(getpid()) + "_" + std::to_string(i);
+    o.domain_id = domain;
+    o.loopback_only = true;
+    o.log_json = true;
+    o.realtime_factor = realtime_factor;
+    o.sim_noise = noise;  // realistic: a new draw of calibration/odometry/lidar errors per trial
+    o.sim_seed = static_cast<std::uint64_t>(i + 1);
+    std::ostringstream log;
+    clickgo::service::AgentService agent(o, log);
+    agent.start();
+    clickgo::service::ConsoleClientOptions c;
+    c.domain_id = domain;
+    c.robot_id = o.robot_id;
+    c.loopback_only = true;
+    ConsoleClient client(c);
+    clickgo::transport::RobotDescription desc;
+    clickgo::transport::VideoFrame frame;
+    if (!client.waitForDescription(60.0, &desc) ||
+        !waitUntil([&] { return agent.snapshot().link == "up"; }, 10.0) ||
+        !client.waitForFrame(10.0, &frame)) {
+      throw std::runtime_error("the in-process agent is not reachable");
+    }
+    // Where the goal really appears (the true camera, which differs from the robot file's
+    // calibration under realistic noise): where an operator sees it and clicks. The robot is
+    // at rest, so the frame shown is the picture of now.
+    clickgo::core::Pixel true_px;
+    if (!agent.truePixelOf({world.goal.x_m, world.goal.y_m}, &true_px)) {
+      throw std::runtime_error(world_file + ": the goal is not in the first frame");
+    }
+    const std::optional<clickgo::core::Pixel> px = true_px;
+    // The operator's hand: SPEC §2's click noise (sigma 1.5 px) when realistic; a whole pixel.
+    std::mt19937_64 rng(static_cast<std::uint64_t>(i + 1));
+    std::normal_distribution<double> hand(0.0, noise == "realistic" ? 1.5 : 0.0);
+    const double u_px = std::round(px->u + hand(rng));
+    const double v_px = std::round(px->v + hand(rng));
+    const std::uint64_t goal = 5000 + static_cast<std::uint64_t>(i);
+    const double sim0 = agent.snapshot().sim_time_s;
+    const double dyaw_goal = cc::wrapAngle(world.goal.yaw_rad - world.start.yaw_rad);
+    client.sendGoal(goal, frame.frame_id, u_px, v_px,
+                    std::abs(dyaw_goal) > 1e-6 ? std::optional<double>(dyaw_goal) : std::nullopt);
+    clickgo::transport::NavStatus end;
+    const bool ended = client.waitForStatus(
+        [&](const clickgo::transport::NavStatus& s) {
+          return s.goal_id == goal && (s.state == "arrived" || s.state == "failed");
+        },
+        1.5 * world.timeout_s / realtime_factor + 10.0, &end);
+    const auto snap = agent.snapshot();
+    agent.stop();
+    if (snap.collided) {
+      ++collided;
+    }
+    if (!ended || end.state != "arrived") {
+      ++failed;
+      std::fprintf(stderr, "probe: trial %d: %s %s\n", i + 1, ended ? end.state.c_str() : "timeout",
+                   end.reason.c_str());
+      continue;
+    }
+    ++arrived;
+    err_m.push_back(std::hypot(snap.true_pose.x_m - world.goal.x_m,
+                               snap.true_pose.y_m - world.goal.y_m));
+    dyaw_rad.push_back(std::abs(cc::wrapAngle(snap.true_pose.yaw_rad - world.goal.yaw_rad)));
+    time_s.push_back(snap.sim_time_s - sim0);
+    std::fprintf(stderr, "probe: trial %d: arrived, error %.1f cm, |dyaw| %.3f rad, %.1f s\n",
+                 i + 1, 100.0 * err_m.back(), dyaw_rad.back(), time_s.back());
+  }
+  auto& j = fig.j["accuracy"];
+  j["world"] = world.name;
+  j["noise"] = noise;
+  j["trials"] = trials;
+  j["arrived"] = arrived;
+  j["failed"] = failed;
+  j["collisions"] = collided;
+  j["error_cm_mean"] = 100.0 * mean(err_m);
+  j["error_cm_max"] = 100.0 * percentile(err_m, 1.0);
+  j["dyaw_rad_mean"] = mean(dyaw_rad);
+  j["time_s_mean"] = mean(time_s);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -264,6 +368,9 @@ int main(int argc, char** argv) {
   double seconds = 20.0;
   int trials = 5;
   int domain = 200 + static_cast<int>(getpid() % 30);
+  int accuracy_trials = 0;
+  double realtime_factor = 1.0;
+  std::string noise = "realistic";
   CLI::App app{"clickgo-agent-probe: the agent's latency, CPU, memory and video figures"};
   app.add_option("--robot", robot, "Robot file or preset name");
   app.add_option("--world", world, "World file or name");
@@ -272,13 +379,24 @@ int main(int argc, char** argv) {
   app.add_option("--trials", trials, "Trials of the latency phase")->check(CLI::Range(1, 100));
   app.add_option("--domain", domain, "DDS domain")->check(CLI::Range(0, 232));
   app.add_option("--json", json_out, "Write the figures as JSON");
+  app.add_option("--accuracy", accuracy_trials,
+                 "Only the accuracy phase: N clicks on the world's goal over DDS, ground truth")
+      ->check(CLI::Range(1, 100));
+  app.add_option("--realtime-factor", realtime_factor, "Simulator speed of the accuracy phase")
+      ->check(CLI::Range(0.1, 20.0));
+  app.add_option("--noise", noise, "Accuracy phase: simulator and click noise (default realistic)")
+      ->check(CLI::IsMember({"ideal", "realistic"}));
   CLI11_PARSE(app, argc, argv);
   robot = clickgo::service::resolveResource(robot, "robots");
   world = clickgo::service::resolveResource(world, "worlds");
   Figures fig;
   try {
-    phaseProcess(robot, world, seconds, domain, fig);
-    phaseInProcess(robot, world, trials, domain + 1, fig);
+    if (accuracy_trials > 0) {
+      phaseAccuracy(robot, world, accuracy_trials, domain + 2, realtime_factor, noise, fig);
+    } else {
+      phaseProcess(robot, world, seconds, domain, fig);
+      phaseInProcess(robot, world, trials, domain + 1, fig);
+    }
   } catch (const std::exception& e) {
     std::cerr << "probe: " << e.what() << '\n';
     return 1;

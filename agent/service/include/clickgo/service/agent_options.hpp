@@ -2,6 +2,7 @@
 /// @file agent_options.hpp
 /// @brief The clickgo-agent command line of SPEC §3.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -17,6 +18,8 @@ struct AgentOptions {
   std::string security_dir;      ///< --security DIR
   bool log_json = false;         ///< --log-json
   double realtime_factor = 1.0;  ///< --realtime-factor F (> 0)
+  std::string sim_noise = "ideal";  ///< --sim-noise ideal|realistic (SPEC §2 profiles)
+  std::uint64_t sim_seed = 1;       ///< --sim-seed S: draws the realistic noise
   // Not on the command line (tests, tools):
   bool loopback_only = false;
   double participant_lease_s = 2.0;

@@ -285,5 +285,34 @@ TEST_F(SupervisorTest, OperatorStopHoldsUntilNewInput) {
   EXPECT_EQ(out.stop_cause, "");
 }
 
+TEST_F(SupervisorTest, AFlickeringStopCauseIsRaisedOnceUntilClearForASecond) {
+  run(0.2);
+  sup_.takeEvents();
+  auto pushAtWall = [&](double v_mps) {
+    joystick(v_mps, 0.0);
+    run(0.05);
+    sup_.onScan(test::wallScan(0.30, clock_.now_s()));
+    return sup_.update(0.0, 0.0, false);
+  };
+  int stops = 0;
+  auto countStops = [&] {
+    for (const auto& e : sup_.takeEvents()) {
+      stops += e.kind == SafetyEvent::Kind::stop && e.value == "obstacle" ? 1 : 0;
+    }
+  };
+  for (int i = 0; i < 10; ++i) {  // 0.5 s: pushed at the wall, released, pushed, ...
+    EXPECT_EQ(pushAtWall(i % 2 == 0 ? 0.4 : 0.0).stop_cause, i % 2 == 0 ? "obstacle" : "");
+    countStops();
+  }
+  EXPECT_EQ(stops, 1) << "every flicker of the same cause raised an event";
+  for (int i = 0; i < 22; ++i) {  // 1.1 s released
+    pushAtWall(0.0);
+  }
+  countStops();
+  EXPECT_EQ(pushAtWall(0.4).stop_cause, "obstacle");
+  countStops();
+  EXPECT_EQ(stops, 2) << "a new stop after a clear second must be raised again";
+}
+
 }  // namespace
 }  // namespace clickgo::safety

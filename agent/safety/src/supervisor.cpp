@@ -113,8 +113,17 @@ void Supervisor::operatorStop() {
 }
 
 void Supervisor::setCause(const std::string& cause) {
+  const double now = clock_.now_s();
   if (cause != cause_ && !cause.empty()) {
-    events_.push_back({SafetyEvent::Kind::stop, cause});
+    const bool flicker =
+        cause == last_event_cause_ && clear_since_s_ && now - *clear_since_s_ < kStopEventRearm_s;
+    if (!flicker) {
+      events_.push_back({SafetyEvent::Kind::stop, cause});
+      last_event_cause_ = cause;
+    }
+  }
+  if (cause.empty() && !cause_.empty()) {
+    clear_since_s_ = now;
   }
   cause_ = cause;
 }

@@ -270,8 +270,8 @@ void phaseInProcess(const std::string& robot, const std::string& world, int tria
   j["stream_stopped_to_base_stopped_ms_max"] = 1000.0 * percentile(to_base_stopped, 1.0);
 }
 
-void phaseAccuracy(const std::string& robot, const std::string& world_file, int trials,
-                   int domain, double realtime_factor, const std::string& noise, Figures& fig) {
+void phaseAccuracy(const std::string& robot, const std::string& world_file, int trials, int domain,
+                   double realtime_factor, const std::string& noise, Figures& fig) {
   namespace cc = clickgo::core;
   const clickgo::sim::World world = clickgo::sim::loadWorld(world_file);
   if (!world.has_goal) {
@@ -341,8 +341,8 @@ void phaseAccuracy(const std::string& robot, const std::string& world_file, int 
       continue;
     }
     ++arrived;
-    err_m.push_back(std::hypot(snap.true_pose.x_m - world.goal.x_m,
-                               snap.true_pose.y_m - world.goal.y_m));
+    err_m.push_back(
+        std::hypot(snap.true_pose.x_m - world.goal.x_m, snap.true_pose.y_m - world.goal.y_m));
     dyaw_rad.push_back(std::abs(cc::wrapAngle(snap.true_pose.yaw_rad - world.goal.yaw_rad)));
     time_s.push_back(snap.sim_time_s - sim0);
     std::fprintf(stderr, "probe: trial %d: arrived, error %.1f cm, |dyaw| %.3f rad, %.1f s\n",

@@ -108,7 +108,7 @@ MainWindow::MainWindow(ConsoleViewModel* model, QWidget* parent)
   auto* help = new QLabel(
       tr("<b>Keys</b>: arrows or W A S D drive while held · Space stop · Esc cancel goal · "
          "Tab click / joystick · Page Up / Down camera · <b>Shift + arrows</b> floor cursor, "
-         "<b>Enter</b> drive there"),
+         "<b>Shift + Page Up / Down</b> turn it 15° left / right, <b>Enter</b> drive there"),
       side);
   help->setWordWrap(true);
   col->addWidget(help);
@@ -180,6 +180,15 @@ void MainWindow::changeEvent(QEvent* event) {
 bool MainWindow::handleKey(int key, bool press, bool auto_repeat, Qt::KeyboardModifiers modifiers) {
   const bool arrow =
       key == Qt::Key_Up || key == Qt::Key_Down || key == Qt::Key_Left || key == Qt::Key_Right;
+  const bool page = key == Qt::Key_PageUp || key == Qt::Key_PageDown;
+  if (page && (modifiers & Qt::ShiftModifier)) {
+    // Shift + Page Up / Down turn the floor cursor's final heading, one step per press (a
+    // held key does not spin it round); Page Up / Down alone tilt the camera.
+    if (press && !auto_repeat) {
+      model_->turnFloorCursor(key == Qt::Key_PageUp ? 1 : -1);
+    }
+    return true;
+  }
   if (arrow && press && (modifiers & Qt::ShiftModifier)) {
     // Keyboard click-to-go: Shift + arrows move the floor cursor (auto-repeat moves it on).
     // Releases go on below, so an arrow held for driving before Shift still stops.

@@ -1,5 +1,6 @@
 #include "clickgo/console/status_text.hpp"
 
+#include <QObject>
 #include <cmath>
 
 namespace clickgo::console {
@@ -18,6 +19,18 @@ QString formatMilliseconds(double seconds) {
     return QStringLiteral("%1 ms").arg(tenths, 0, 'f', 1);
   }
   return QStringLiteral("%1 ms").arg(std::round(ms), 0, 'f', 0);
+}
+
+QString headingWords(double turn_deg) {
+  const long deg = std::lround(turn_deg);
+  if (deg == 0) {
+    return QObject::tr("facing as now");
+  }
+  if (deg >= 180 || deg <= -180) {
+    return QObject::tr("turned around (180°)");
+  }
+  return deg > 0 ? QObject::tr("turned %1° left").arg(deg)
+                 : QObject::tr("turned %1° right").arg(-deg);
 }
 
 }  // namespace clickgo::console

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <utility>
 
+#include "clickgo/console/status_text.hpp"
 #include "clickgo/console/view_model.hpp"
 
 namespace clickgo::console {
@@ -211,6 +212,29 @@ double VideoView::noticeBandHeight() const {
   return 1.5 * QFontMetricsF(f).height() * 1.8;  // the notice box is centred 1 height up
 }
 
+QString VideoView::previewLabelText() const {
+  return labelFor(model_->videoOverlays());
+}
+
+QString VideoView::labelFor(const VideoOverlays& o) const {
+  if (!o.hover_active) {
+    return {};
+  }
+  QString text;
+  if (o.hover_ok) {
+    const double dist_m = model_->hover().hit.point_m.norm();
+    text = QStringLiteral("\u2714 ") + (o.keyboard_cursor ? tr("Press Enter to drive here (%1 m)")
+                                                          : tr("Click to drive here (%1 m)"))
+                                           .arg(dist_m, 0, 'f', 1);
+  } else {
+    text = QStringLiteral("\u2716 ") + QString::fromStdString(o.hover_text);
+  }
+  if (o.heading_turn_deg) {
+    text += QStringLiteral("\n") + tr("Final heading: %1").arg(headingWords(*o.heading_turn_deg));
+  }
+  return text;
+}
+
 void VideoView::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.fillRect(rect(), QColor(16, 16, 16));
@@ -275,22 +299,12 @@ void VideoView::paintEvent(QPaintEvent*) {
         drawKeyboardCursor(p, box);
         box.adjust(-30, -30, 30, 30);  // the arrow heads
       }
-      QString text = QString::fromStdString(o.hover_text);
-      if (o.hover_ok) {
-        const double dist_m = model_->hover().hit.point_m.norm();
-        text =
-            QStringLiteral("\u2714 ") + (o.keyboard_cursor ? tr("Press Enter to drive here (%1 m)")
-                                                           : tr("Click to drive here (%1 m)"))
-                                            .arg(dist_m, 0, 'f', 1);
-      } else {
-        text = QStringLiteral("\u2716 ") + text;
-      }
       p.setClipping(false);
       QRectF label_area(rect());
       if (noticeShown()) {
         label_area.setBottom(height() - noticeBandHeight() - 6.0);  // keep the notice readable
       }
-      drawLabel(p, at, text, c, label_area, box);
+      drawLabel(p, at, labelFor(o), c, label_area, box);
     }
     p.setClipping(false);
     if (model_->frame().meta.frame_id != last_painted_frame_) {

@@ -1,7 +1,9 @@
-// ConsoleViewModel: keyboard click-to-go. Shift + arrows move a cursor on the floor, Enter
-// sends the goal there (the same check and messages as a mouse click), Esc removes it.
+// ConsoleViewModel: keyboard click-to-go. Shift + arrows move a cursor on the floor, Shift +
+// Page Up / Page Down turn its final heading, Enter sends the goal there (the same check,
+// messages and goal as a mouse click, or a click and drag when turned), Esc removes it.
 #include <cmath>
 
+#include "clickgo/console/status_text.hpp"
 #include "clickgo/console/view_model.hpp"
 
 namespace clickgo::console {
@@ -64,10 +66,12 @@ bool ConsoleViewModel::moveFloorCursor(int forward_steps, int left_steps) {
       return false;
     }
     cursor_m_ = start;
+    cursor_turn_deg_ = 0.0;  // a new cursor keeps the robot's heading
     refreshCursorHover();
-    postNotice(tr("Floor cursor: Shift + arrows move it by %1 cm, Enter drives there, Esc "
-                  "removes it.")
-                   .arg(options_.cursor_step_m * 100.0, 0, 'f', 0));
+    postNotice(tr("Floor cursor: Shift + arrows move it by %1 cm, Shift + Page Up / Page Down "
+                  "turn it by %2°, Enter drives there, Esc removes it.")
+                   .arg(options_.cursor_step_m * 100.0, 0, 'f', 0)
+                   .arg(options_.cursor_turn_step_deg, 0, 'f', 0));
     return true;
   }
   const Eigen::Vector2d next =
@@ -86,6 +90,27 @@ bool ConsoleViewModel::moveFloorCursor(int forward_steps, int left_steps) {
   return true;
 }
 
+bool ConsoleViewModel::turnFloorCursor(int left_steps) {
+  const bool shown_now = !cursor_m_;
+  if (shown_now && !moveFloorCursor(0, 0)) {
+    return false;  // no cursor possible (moveFloorCursor said why)
+  }
+  double turn = std::fmod(cursor_turn_deg_ + left_steps * options_.cursor_turn_step_deg, 360.0);
+  if (turn > 180.0) {
+    turn -= 360.0;
+  } else if (turn <= -180.0) {
+    turn += 360.0;
+  }
+  cursor_turn_deg_ = std::abs(turn) < 1e-9 ? 0.0 : turn;
+  refreshCursorHover();  // the footprint turns and is checked again
+  if (!shown_now) {      // else the notice says how to use the cursor
+    postNotice(cursor_turn_deg_ == 0.0
+                   ? tr("Final heading: the robot keeps its heading.")
+                   : tr("Final heading: %1.").arg(headingWords(cursor_turn_deg_)));
+  }
+  return true;
+}
+
 bool ConsoleViewModel::sendFloorCursorGoal() {
   if (!cursor_m_) {
     moveFloorCursor(0, 0);  // show it first: Enter alone never sends the robot anywhere
@@ -96,10 +121,12 @@ bool ConsoleViewModel::sendFloorCursorGoal() {
     postNotice(tr("The floor cursor is out of the picture: move it with Shift + arrows."));
     return false;
   }
-  if (!clickAt(*px)) {
+  // The drag's path: a turned cursor sends its heading as a click and drag would.
+  if (!clickAt(*px, previewHeading())) {
     return false;  // clickAt said why; the cursor stays to be moved
   }
   cursor_m_.reset();
+  cursor_turn_deg_ = 0.0;
   hover_.active = false;
   emit changed();
   return true;
@@ -110,6 +137,7 @@ bool ConsoleViewModel::removeFloorCursor() {
     return false;
   }
   cursor_m_.reset();
+  cursor_turn_deg_ = 0.0;
   hover_.active = false;
   emit changed();
   return true;

@@ -94,6 +94,17 @@ std::optional<double> ConsoleViewModel::defaultHeadingInShownFrame() const {
   return core::wrapAngle(odom_.pose.yaw_rad - frame_.meta.odom_pose.yaw_rad);
 }
 
+std::optional<double> ConsoleViewModel::previewHeading() const {
+  if (pressing_) {
+    return drag_heading_;
+  }
+  if (cursor_m_ && cursor_turn_deg_ != 0.0) {
+    return core::wrapAngle(defaultHeadingInShownFrame().value_or(0.0) +
+                           core::degToRad(cursor_turn_deg_));
+  }
+  return std::nullopt;
+}
+
 void ConsoleViewModel::hoverAt(const core::Pixel& frame_px) {
   cursor_m_.reset();  // the pointer takes the preview over from the keyboard cursor
   checkHover(frame_px);
@@ -108,8 +119,7 @@ void ConsoleViewModel::checkHover(const core::Pixel& frame_px) {
     emit changed();
     return;
   }
-  hover_.yaw_rad =
-      (pressing_ && drag_heading_) ? *drag_heading_ : defaultHeadingInShownFrame().value_or(0.0);
+  hover_.yaw_rad = previewHeading().value_or(defaultHeadingInShownFrame().value_or(0.0));
   const auto scan = scanInShownFrame();
   hover_.hit = core::checkClick(*proj, frame_px, scan ? &*scan : nullptr, robot_.robot.footprint_m,
                                 hover_.yaw_rad);
@@ -191,6 +201,10 @@ VideoOverlays ConsoleViewModel::videoOverlays() const {
     o.keyboard_cursor = cursor_m_.has_value();
     o.hover_pixel = hover_.pixel;
     o.hover_ok = hover_.hit.ok();
+    if (const auto heading = previewHeading()) {
+      o.heading_turn_deg =
+          core::radToDeg(core::wrapAngle(*heading - defaultHeadingInShownFrame().value_or(0.0)));
+    }
     o.hover_text = o.hover_ok ? "Click to drive here"
                               : core::refusalMessage(hover_.hit.refusal, robot_.robot.max_range_m);
     if (hover_.hit.ok() || hover_.hit.refusal == core::Refusal::on_obstacle ||
@@ -201,8 +215,8 @@ VideoOverlays ConsoleViewModel::videoOverlays() const {
         appendProjected(*proj,
                         placeFootprint(robot_.robot.footprint_m, floor.point_m, hover_.yaw_rad),
                         true, &o.hover_footprint);
-        if (pressing_ && drag_heading_) {
-          for (const auto& piece : floorArrow(floor.point_m, *drag_heading_, 0.5)) {
+        if (const auto heading = previewHeading()) {
+          for (const auto& piece : floorArrow(floor.point_m, *heading, 0.5)) {
             appendProjected(*proj, piece, false, &o.drag_arrow);
           }
         }

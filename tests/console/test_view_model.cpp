@@ -1,4 +1,5 @@
-// The view-model alone: hover checks, clicks, link and video loss, heading by drag, overlays.
+// The view-model alone: hover checks, clicks, link and video loss, heading by drag or by the
+// floor cursor's turn keys, overlays.
 #include <gtest/gtest.h>
 
 #include <QSignalSpy>
@@ -388,6 +389,91 @@ TEST(ViewModel, KeyboardFloorCursorFollowsTheCameraTilt) {
   ASSERT_TRUE(r.vm.floorCursor());
   EXPECT_GT(std::abs(r.vm.hover().pixel.v - before.v), 5.0);
   EXPECT_NEAR(r.vm.hover().hit.point_m.x(), 1.5, 1e-6);
+}
+
+TEST(ViewModel, KeyboardFloorCursorTurnsTheFinalHeadingLikeADrag) {
+  Rig r;
+  // The robot has turned 0.3 rad since the shown frame: "no turn" is its heading now.
+  transport::Odometry o;
+  o.stamp_s = r.t_s;
+  o.pose.yaw_rad = 0.3;
+  r.vm.onOdometry(o);
+  QSignalSpy goals(&r.vm, &ConsoleViewModel::goalCommand);
+  ASSERT_TRUE(r.vm.moveFloorCursor(0, 0));
+  for (int i = 0; i < 5; ++i) {
+    ASSERT_TRUE(r.vm.moveFloorCursor(1, 0));  // 2.0 m ahead
+  }
+  EXPECT_DOUBLE_EQ(r.vm.floorCursorTurnDeg(), 0.0);  // a new cursor keeps the heading
+  EXPECT_TRUE(r.vm.videoOverlays().drag_arrow.empty());
+  EXPECT_FALSE(r.vm.videoOverlays().heading_turn_deg);
+  const auto unturned = r.vm.videoOverlays().hover_footprint;
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(r.vm.turnFloorCursor(+1));  // 3 x 15 deg to the left
+  }
+  EXPECT_DOUBLE_EQ(r.vm.floorCursorTurnDeg(), 45.0);
+  const double heading = 0.3 + core::kPi / 4.0;  // in the shown frame's base, as a drag's
+  EXPECT_NEAR(r.vm.hover().yaw_rad, heading, 1e-9);
+  EXPECT_TRUE(r.vm.lastNotice().contains(QString::fromUtf8("turned 45° left")));
+  const auto o45 = r.vm.videoOverlays();
+  EXPECT_TRUE(o45.hover_ok);
+  EXPECT_FALSE(o45.drag_arrow.empty());  // the drag's arrow
+  ASSERT_TRUE(o45.heading_turn_deg);
+  EXPECT_NEAR(*o45.heading_turn_deg, 45.0, 1e-6);
+  ASSERT_EQ(o45.hover_footprint.size(), unturned.size());
+  EXPECT_GT(std::abs(o45.hover_footprint[0][0].u - unturned[0][0].u), 1.0);  // turned
+  EXPECT_TRUE(r.vm.sendFloorCursorGoal());
+  ASSERT_EQ(goals.count(), 1);
+  const auto g = goals.at(0).at(0).value<transport::CmdGoal>();
+  EXPECT_TRUE(g.has_heading);
+  EXPECT_NEAR(g.heading_rad, heading, 1e-9);
+  EXPECT_FALSE(r.vm.floorCursor());
+  EXPECT_DOUBLE_EQ(r.vm.floorCursorTurnDeg(), 0.0);
+  // The same goal as a click at the cursor dragged along that heading.
+  const core::Pixel at = r.pixelOf(2.0, 0.0);
+  r.vm.pressAt(at);
+  r.vm.dragTo(r.pixelOf(2.0 + 0.6 * std::cos(heading), 0.6 * std::sin(heading)));
+  ASSERT_TRUE(r.vm.releaseAt(r.pixelOf(2.0 + 0.6 * std::cos(heading), 0.6 * std::sin(heading))));
+  ASSERT_EQ(goals.count(), 2);
+  const auto d = goals.at(1).at(0).value<transport::CmdGoal>();
+  EXPECT_TRUE(d.has_heading);
+  EXPECT_NEAR(d.heading_rad, g.heading_rad, 1e-6);
+  EXPECT_NEAR(d.u_px, g.u_px, 1e-6);
+  EXPECT_NEAR(d.v_px, g.v_px, 1e-6);
+}
+
+TEST(ViewModel, FloorCursorTurnWrapsAndResets) {
+  Rig r;
+  QSignalSpy goals(&r.vm, &ConsoleViewModel::goalCommand);
+  // Without a cursor, the first turn shows it (and turns it).
+  ASSERT_TRUE(r.vm.turnFloorCursor(-1));
+  ASSERT_TRUE(r.vm.floorCursor());
+  EXPECT_DOUBLE_EQ(r.vm.floorCursorTurnDeg(), -15.0);
+  for (int i = 0; i < 11; ++i) {
+    ASSERT_TRUE(r.vm.turnFloorCursor(-1));
+  }
+  EXPECT_DOUBLE_EQ(r.vm.floorCursorTurnDeg(), 180.0);  // (-180, 180]
+  EXPECT_TRUE(r.vm.lastNotice().contains("turned around"));
+  ASSERT_TRUE(r.vm.turnFloorCursor(-1));
+  EXPECT_DOUBLE_EQ(r.vm.floorCursorTurnDeg(), 165.0);
+  // Esc: the cursor goes, and the next one keeps the robot's heading again.
+  r.vm.escape();
+  EXPECT_DOUBLE_EQ(r.vm.floorCursorTurnDeg(), 0.0);
+  ASSERT_TRUE(r.vm.moveFloorCursor(0, 0));
+  EXPECT_DOUBLE_EQ(r.vm.floorCursorTurnDeg(), 0.0);
+  EXPECT_NEAR(r.vm.hover().yaw_rad, 0.0, 1e-12);
+  // Turned and turned back: no heading, the robot keeps its own.
+  ASSERT_TRUE(r.vm.turnFloorCursor(+1));
+  ASSERT_TRUE(r.vm.turnFloorCursor(-1));
+  EXPECT_TRUE(r.vm.lastNotice().contains("keeps its heading"));
+  EXPECT_TRUE(r.vm.sendFloorCursorGoal());
+  ASSERT_EQ(goals.count(), 1);
+  EXPECT_FALSE(goals.at(0).at(0).value<transport::CmdGoal>().has_heading);
+  // The pointer takes the preview over: the turn goes with the cursor.
+  ASSERT_TRUE(r.vm.turnFloorCursor(+2));
+  r.vm.hoverAt(r.pixelOf(2.5, 0.2));
+  EXPECT_FALSE(r.vm.videoOverlays().heading_turn_deg);
+  EXPECT_TRUE(r.vm.videoOverlays().drag_arrow.empty());
+  EXPECT_NEAR(r.vm.hover().yaw_rad, 0.0, 1e-12);
 }
 
 TEST(ViewModel, PrefersTheLastRobotWhenItIsAnnouncedSoon) {

@@ -371,3 +371,89 @@ TEST(VideoView, PointerAtRestLeavesTheKeyboardCursorAlone) {
   EXPECT_FALSE(r.vm.floorCursor());
   EXPECT_TRUE(r.vm.hover().active);
 }
+
+TEST(MainWindow, ShiftPageUpDownTurnTheFloorCursorAndEnterSendsThatHeading) {
+  Rig r;
+  MainWindow w(&r.vm);
+  w.resize(1280, 800);
+  w.show();
+  QSignalSpy goals(&r.vm, &ConsoleViewModel::goalCommand);
+  QSignalSpy ctl(&r.vm, &ConsoleViewModel::controlCommand);
+  VideoView* view = w.videoView();
+  auto key = [&](QEvent::Type type, int k, Qt::KeyboardModifiers m, bool repeat = false) {
+    QKeyEvent ev(type, k, m, QString(), repeat);
+    QApplication::sendEvent(view, &ev);
+  };
+  auto press = [&](int k, Qt::KeyboardModifiers m) {
+    key(QEvent::KeyPress, k, m);
+    key(QEvent::KeyRelease, k, m);
+  };
+  press(Qt::Key_Up, Qt::ShiftModifier);  // the cursor, 1.5 m ahead, keeping the heading
+  ASSERT_TRUE(r.vm.floorCursor());
+  EXPECT_FALSE(view->previewLabelText().contains("Final heading"));
+  const QImage before = view->grab().toImage().convertToFormat(QImage::Format_RGB32);
+  for (int i = 0; i < 3; ++i) {
+    press(Qt::Key_PageUp, Qt::ShiftModifier);  // 15 deg left each
+  }
+  key(QEvent::KeyPress, Qt::Key_PageUp, Qt::ShiftModifier, true);  // auto-repeat: no step
+  EXPECT_DOUBLE_EQ(r.vm.floorCursorTurnDeg(), 45.0);
+  press(Qt::Key_PageDown, Qt::ShiftModifier);  // 15 deg back to the right
+  EXPECT_DOUBLE_EQ(r.vm.floorCursorTurnDeg(), 30.0);
+  for (const auto& args : ctl) {  // Shift + Page Up / Down never tilt the camera
+    EXPECT_NE(args.at(0).value<transport::CmdControl>().command,
+              transport::CmdControl::Command::set_joints);
+  }
+  // The label says it in words; the drag's green arrow is drawn along the heading.
+  const QString label = view->previewLabelText();
+  EXPECT_TRUE(label.contains(QString::fromUtf8("Press Enter to drive here")))
+      << label.toStdString();
+  EXPECT_TRUE(label.contains(QString::fromUtf8("Final heading: turned 30° left")))
+      << label.toStdString();
+  const auto o = r.vm.videoOverlays();
+  ASSERT_FALSE(o.drag_arrow.empty());
+  const QImage img = view->grab().toImage().convertToFormat(QImage::Format_RGB32);
+  const FrameLayout l = view->layout();
+  const auto& shaft = o.drag_arrow[0];
+  ASSERT_GE(shaft.size(), 2u);
+  const core::Pixel tip = frameToWidget(l, shaft.back());  // its point, beyond the footprint
+  auto greenNear = [](const QImage& im, const core::Pixel& at) {
+    int n = 0;
+    for (int dy = -3; dy <= 3; ++dy) {
+      for (int dx = -3; dx <= 3; ++dx) {
+        const int x = static_cast<int>(std::lround(at.u)) + dx;
+        const int y = static_cast<int>(std::lround(at.v)) + dy;
+        n += im.valid(x, y) && (im.pixel(x, y) & 0xffffff) == (qRgb(0, 220, 90) & 0xffffff);
+      }
+    }
+    return n;
+  };
+  EXPECT_GT(greenNear(img, tip), 3) << "no heading arrow drawn at its tip";
+  EXPECT_EQ(greenNear(before, tip), 0) << "green there before the turn: the test sees nothing";
+  // Enter: the goal at the cursor, with that final heading (the robot faces 0 here).
+  press(Qt::Key_Return, Qt::NoModifier);
+  ASSERT_EQ(goals.count(), 1);
+  const auto g = goals.at(0).at(0).value<transport::CmdGoal>();
+  EXPECT_TRUE(g.has_heading);
+  EXPECT_NEAR(g.heading_rad, core::degToRad(30.0), 1e-9);
+  const core::Pixel px = r.pixelOf(1.5, 0.0);
+  EXPECT_NEAR(g.u_px, px.u, 1e-6);
+  EXPECT_NEAR(g.v_px, px.v, 1e-6);
+  // A sent goal and Esc reset it: the next cursor keeps the heading.
+  press(Qt::Key_Up, Qt::ShiftModifier);
+  EXPECT_DOUBLE_EQ(r.vm.floorCursorTurnDeg(), 0.0);
+  press(Qt::Key_PageDown, Qt::ShiftModifier);
+  EXPECT_DOUBLE_EQ(r.vm.floorCursorTurnDeg(), -15.0);
+  EXPECT_TRUE(view->previewLabelText().contains(QString::fromUtf8("turned 15° right")));
+  press(Qt::Key_Escape, Qt::NoModifier);
+  EXPECT_FALSE(r.vm.floorCursor());
+  press(Qt::Key_Up, Qt::ShiftModifier);
+  EXPECT_DOUBLE_EQ(r.vm.floorCursorTurnDeg(), 0.0);
+  EXPECT_TRUE(r.vm.videoOverlays().drag_arrow.empty());
+  // Page Up alone still tilts the camera, and does not turn the cursor.
+  ctl.clear();
+  press(Qt::Key_PageUp, Qt::NoModifier);
+  ASSERT_EQ(ctl.count(), 1);
+  EXPECT_EQ(ctl.at(0).at(0).value<transport::CmdControl>().command,
+            transport::CmdControl::Command::set_joints);
+  EXPECT_DOUBLE_EQ(r.vm.floorCursorTurnDeg(), 0.0);
+}

@@ -31,7 +31,8 @@ class MainWindow : public QMainWindow {
   QString videoText() const;
   QString navText() const;
   /// @brief Handles a console key; true if it was one (used by the event filter).
-  /// Shift + arrows move the keyboard floor cursor, Enter sends the goal there.
+  /// Shift + arrows move the keyboard floor cursor, Shift + Page Up / Page Down turn its
+  /// final heading (one step per press, no auto-repeat), Enter sends the goal there.
   bool handleKey(int key, bool press, bool auto_repeat,
                  Qt::KeyboardModifiers modifiers = Qt::NoModifier);
   /// @brief Restores geometry, mode and the preferred (last) robot from QSettings; saves

@@ -1,6 +1,6 @@
 #pragma once
 /// @file status_text.hpp
-/// @brief Pure formatting of the status panel's figures (no widgets, tested alone).
+/// @brief Pure formatting of the console's figures and words (no widgets, tested alone).
 
 #include <QString>
 
@@ -14,5 +14,10 @@ namespace clickgo::console {
 /// - from 10 ms: whole milliseconds, "18 ms", "1250 ms";
 /// - not a number or infinite: "—".
 QString formatMilliseconds(double seconds);
+
+/// @brief A final heading in words, from its turn relative to the way the robot faces now
+/// (degrees, left > 0), rounded to whole degrees: "turned 45° left", "turned 90° right",
+/// "turned around (180°)", "facing as now" (0°).
+QString headingWords(double turn_deg);
 
 }  // namespace clickgo::console

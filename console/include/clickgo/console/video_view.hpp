@@ -11,6 +11,7 @@
 namespace clickgo::console {
 
 class ConsoleViewModel;
+struct VideoOverlays;
 
 class VideoView : public QWidget {
   Q_OBJECT
@@ -21,6 +22,10 @@ class VideoView : public QWidget {
   FrameLayout layout() const;
   QSize sizeHint() const override { return {800, 600}; }
   QSize minimumSizeHint() const override { return {320, 240}; }
+  /// @brief The hover label's words as painted: "✔ Click to drive here (2.0 m)", or the
+  /// refusal, plus "Final heading: turned 45° left" on a second line while a heading is set
+  /// (drag or floor cursor turn keys). Empty without a preview.
+  QString previewLabelText() const;
 
  protected:
   void paintEvent(QPaintEvent* event) override;
@@ -31,6 +36,7 @@ class VideoView : public QWidget {
 
  private:
   std::optional<core::Pixel> toFrame(const QPoint& widget_pos) const;
+  QString labelFor(const VideoOverlays& o) const;
   /// @brief A notice (goal sent, refusal, ...) is shown at the bottom, and how tall its band is.
   bool noticeShown() const;
   double noticeBandHeight() const;

@@ -38,6 +38,7 @@ struct ViewModelOptions {
   double joystick_speed_fraction = 0.6;  ///< keys drive at this fraction of the limits
   double cursor_step_m = 0.1;            ///< keyboard floor cursor step (Shift + arrows)
   double cursor_start_m = 1.5;           ///< where the floor cursor first appears (ahead)
+  double cursor_turn_step_deg = 15.0;    ///< floor cursor heading step (Shift + Page Up / Down)
   double preferred_robot_wait_s = 2.0;   ///< how long to wait for the last robot used
 };
 
@@ -58,8 +59,11 @@ struct VideoOverlays {
   bool hover_active = false;
   bool keyboard_cursor = false;  ///< the preview is the keyboard floor cursor's
   core::PixelPolylines goal_footprint;
-  core::PixelPolylines goal_arrow;   ///< shaft and head of the final heading
-  core::PixelPolylines drag_arrow;   ///< heading being set by a drag
+  core::PixelPolylines goal_arrow;  ///< shaft and head of the final heading
+  /// The final heading being set, by a drag or by the floor cursor's turn keys (one arrow
+  /// for both), and that heading relative to the way the robot faces now (degrees, left > 0).
+  core::PixelPolylines drag_arrow;
+  std::optional<double> heading_turn_deg;
   core::PixelPolylines path_ribbon;  ///< closed outline(s) of the ribbon
   core::PixelPolylines path_centre;
   std::vector<core::Pixel> lidar_px;
@@ -143,6 +147,15 @@ class ConsoleViewModel : public QObject {
   /// click; without a cursor, shows it first. @return true if a goal was sent (the cursor
   /// then goes away).
   bool sendFloorCursorGoal();
+  /// @brief Shift + Page Up / Page Down: turns the floor cursor's final heading by
+  /// cursor_turn_step_deg to the left (left_steps > 0) or right, shown with the drag's arrow;
+  /// Enter then sends the goal with that heading, as a click and drag would. Shows the cursor
+  /// first if there is none. A new cursor starts with the robot's heading (no turn).
+  /// @return true if the cursor was turned.
+  bool turnFloorCursor(int left_steps);
+  /// @brief The floor cursor's turn from the robot's current heading, degrees in (-180, 180],
+  /// left > 0; 0 without a cursor.
+  double floorCursorTurnDeg() const { return cursor_m_ ? cursor_turn_deg_ : 0.0; }
   /// @brief Removes the floor cursor. @return true if there was one.
   bool removeFloorCursor();
   /// @brief Esc: removes the floor cursor and cancels the goal (SPEC: Esc cancels).
@@ -206,6 +219,9 @@ class ConsoleViewModel : public QObject {
   void enterJoystickFromInput();
   void updateDriveLimits();
   std::optional<double> defaultHeadingInShownFrame() const;
+  /// @brief The final heading being set (shown frame's base): the drag's while the button is
+  /// down, else the floor cursor's when turned; nullopt = keep the robot's heading.
+  std::optional<double> previewHeading() const;
   /// @brief Refuses a click when the link or the video is lost (posts why).
   bool clicksAllowed();
   /// @brief The hover check itself (hoverAt also hands the preview back to the pointer).
@@ -249,6 +265,7 @@ class ConsoleViewModel : public QObject {
   core::Pixel press_px_;
   std::optional<double> drag_heading_;
   std::optional<Eigen::Vector2d> cursor_m_;
+  double cursor_turn_deg_ = 0.0;
   core::JointValues joints_cmd_;
 
   double last_heartbeat_s_ = -1.0;

@@ -8,6 +8,7 @@
 #include <QKeyEvent>
 #include <QLabel>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QSettings>
 #include <QTimer>
 #include <QVBoxLayout>
@@ -52,15 +53,27 @@ QString navStateWords(const std::string& state) {
 MainWindow::MainWindow(ConsoleViewModel* model, QWidget* parent)
     : QMainWindow(parent), model_(model) {
   setWindowTitle(tr("ClickGo console"));
+  QFont text_font = font();  // text at least 13 pt, whatever the desktop's default
+  if (text_font.pointSizeF() < 13.0) {
+    text_font.setPointSizeF(13.0);
+    setFont(text_font);
+  }
   auto* central = new QWidget(this);
   auto* row = new QHBoxLayout(central);
   video_ = new VideoView(model_, central);
   row->addWidget(video_, 1);
 
-  auto* side = new QWidget(central);
-  side->setFixedWidth(330);
+  // The side panel scrolls (vertically only) when the window is too short for it: its texts
+  // wrap and keep the height they need instead of being squeezed and clipped.
+  auto* side_scroll = new QScrollArea(central);
+  side_scroll->setFrameShape(QFrame::NoFrame);
+  side_scroll->setFocusPolicy(Qt::NoFocus);  // keys belong to the console
+  side_scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  side_scroll->setWidgetResizable(true);
+  side_scroll->setFixedWidth(330);
+  auto* side = new QWidget(side_scroll);
   auto* col = new QVBoxLayout(side);
-  col->setContentsMargins(4, 0, 0, 0);
+  col->setContentsMargins(4, 0, 4, 0);
 
   auto* robot_label = new QLabel(tr("&Robot:"), side);
   picker_ = new QComboBox(side);
@@ -102,9 +115,6 @@ MainWindow::MainWindow(ConsoleViewModel* model, QWidget* parent)
   }
   col->addWidget(status);
 
-  map_ = new MiniMap(model_, side);
-  col->addWidget(map_, 1);
-
   auto* help = new QLabel(
       tr("<b>Keys</b>: arrows or W A S D drive while held · Space stop · Esc cancel goal · "
          "Tab click / joystick · Page Up / Down camera · <b>Shift + arrows</b> floor cursor, "
@@ -115,7 +125,11 @@ MainWindow::MainWindow(ConsoleViewModel* model, QWidget* parent)
   notice_label_ = new QLabel(side);
   notice_label_->setWordWrap(true);
   col->addWidget(notice_label_);
-  row->addWidget(side);
+  // The mini-map last: it grows into the room left, and is what a short window hides first.
+  map_ = new MiniMap(model_, side);
+  col->addWidget(map_, 1);
+  side_scroll->setWidget(side);
+  row->addWidget(side_scroll);
   setCentralWidget(central);
 
   connect(mode_button_, &QPushButton::clicked, model_, [this] { model_->toggleMode(); });
@@ -320,7 +334,8 @@ QString MainWindow::navText() const {
     t += tr(", %1 m left").arg(n.distance_left_m, 0, 'f', 1);
   }
   if (!n.reason.empty() && n.reason != n.state) {  // "cancelled" twice says nothing more
-    t += QStringLiteral("<br>") + QString::fromStdString(n.reason).toHtmlEscaped();
+    // Long tokens get break chances: the label wraps the whole reason, no word is cut off.
+    t += QStringLiteral("<br>") + breakableText(QString::fromStdString(n.reason)).toHtmlEscaped();
   }
   return t;
 }

@@ -9,7 +9,7 @@
 namespace clickgo::console {
 
 MiniMap::MiniMap(ConsoleViewModel* model, QWidget* parent) : QWidget(parent), model_(model) {
-  setMinimumSize(200, 200);
+  setMinimumSize(200, 160);
   setAccessibleName(tr("Map seen from above, robot in the centre facing up, 1 metre grid"));
   connect(model_, &ConsoleViewModel::changed, this, qOverload<>(&QWidget::update));
 }

@@ -33,4 +33,40 @@ QString headingWords(double turn_deg) {
                  : QObject::tr("turned %1° right").arg(-deg);
 }
 
+QString breakableText(const QString& text) {
+  constexpr int kLongWord = 20;
+  constexpr int kPiece = 14;
+  const QChar zwsp(0x200B);
+  QString out;
+  out.reserve(text.size() + text.size() / kPiece + 1);
+  int start = 0;
+  while (start < text.size()) {
+    int end = start;
+    while (end < text.size() && !text.at(end).isSpace()) {
+      ++end;
+    }
+    const QString word = text.mid(start, end - start);
+    if (word.size() <= kLongWord) {
+      out += word;
+    } else {
+      int since_break = 0;
+      for (int i = 0; i < word.size(); ++i) {
+        const QChar c = word.at(i);
+        out += c;
+        ++since_break;
+        const bool chance = c == '/' || c == '_' || c == '.' || c == ':' || c == '=';
+        if (i + 1 < word.size() && (chance || since_break >= kPiece)) {
+          out += zwsp;
+          since_break = 0;
+        }
+      }
+    }
+    while (end < text.size() && text.at(end).isSpace()) {
+      out += text.at(end++);
+    }
+    start = end;
+  }
+  return out;
+}
+
 }  // namespace clickgo::console

@@ -1,11 +1,13 @@
-// Status panel formatting: durations that stay readable from microseconds to seconds, and
-// headings in words.
+// Status panel formatting: durations that stay readable from microseconds to seconds, headings
+// in words, long tokens that can wrap.
 #include <gtest/gtest.h>
 
+#include <QRegularExpression>
 #include <limits>
 
 #include "clickgo/console/status_text.hpp"
 
+using clickgo::console::breakableText;
 using clickgo::console::formatMilliseconds;
 using clickgo::console::headingWords;
 
@@ -39,4 +41,21 @@ TEST(StatusText, HeadingInWords) {
   EXPECT_EQ(headingWords(180.0), QString::fromUtf8("turned around (180°)"));
   EXPECT_EQ(headingWords(-179.8), QString::fromUtf8("turned around (180°)"));
   EXPECT_EQ(headingWords(0.3), "facing as now");
+}
+
+TEST(StatusText, LongTokensGetBreakChancesOrdinaryWordsDoNot) {
+  const QChar zwsp(0x200B);
+  const QString plain = "Driving around an obstacle, replanning";
+  EXPECT_EQ(breakableText(plain), plain);  // no word longer than 20 characters
+  const QString path = "/var/log/clickgo/navigation_replanning.jsonl";
+  const QString broken = breakableText("see " + path + " now");
+  EXPECT_TRUE(broken.startsWith("see /"));
+  EXPECT_TRUE(broken.endsWith(" now"));
+  EXPECT_EQ(QString(broken).remove(zwsp), "see " + path + " now");  // the same words
+  for (const QString& piece : broken.split(QRegularExpression(QString("[ ") + zwsp + "]"))) {
+    EXPECT_LE(piece.size(), 14) << piece.toStdString();
+  }
+  // A long run without any punctuation is cut every 14 characters.
+  const QString run(40, QChar('x'));
+  EXPECT_EQ(breakableText(run).count(zwsp), 2);
 }

@@ -3,11 +3,13 @@
 
 #include <QApplication>
 #include <QKeyEvent>
+#include <QLabel>
 #include <QMouseEvent>
 #include <QPushButton>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QTest>
+#include <QTextDocument>
 #include <cmath>
 #include <cstdlib>
 
@@ -456,4 +458,39 @@ TEST(MainWindow, ShiftPageUpDownTurnTheFloorCursorAndEnterSendsThatHeading) {
   EXPECT_EQ(ctl.at(0).at(0).value<transport::CmdControl>().command,
             transport::CmdControl::Command::set_joints);
   EXPECT_DOUBLE_EQ(r.vm.floorCursorTurnDeg(), 0.0);
+}
+
+TEST(MainWindow, LongNavigationReasonWrapsAndStaysWholeInASmallWindow) {
+  Rig r;
+  MainWindow w(&r.vm);
+  w.resize(1024, 700);
+  w.show();
+  transport::NavStatus s;
+  s.state = "navigating";
+  s.goal_id = 7;
+  s.distance_left_m = 1.4;
+  s.reason =
+      "slowing down: an obstacle 0.6 m ahead on the left, replanning around it towards the "
+      "goal (see /var/log/clickgo/navigation_state_machine_replanning.jsonl)";
+  r.vm.onNavStatus(s);
+  r.vm.showNotice("Goal sent: 1.4 m ahead, 0.0 m to the left.");
+  QApplication::processEvents();
+  ASSERT_EQ(w.size(), QSize(1024, 700));
+  QLabel* label = w.navLabel();
+  EXPECT_GE(label->font().pointSizeF(), 13.0);
+  // The text is whole: every word of the reason is in it (break chances are invisible).
+  QTextDocument doc;
+  doc.setHtml(label->text());
+  const QString shown = doc.toPlainText().remove(QChar(0x200B));
+  EXPECT_TRUE(shown.contains("Driving to the goal, 1.4 m left")) << shown.toStdString();
+  EXPECT_TRUE(shown.contains(QString::fromStdString(s.reason))) << shown.toStdString();
+  // It wraps: tall enough for all its lines at its width, no token wider than the label.
+  EXPECT_TRUE(label->wordWrap());
+  EXPECT_GE(label->height(), label->heightForWidth(label->width()));
+  EXPECT_GT(label->height(), 3 * label->fontMetrics().height());  // several lines
+  EXPECT_LE(label->minimumSizeHint().width(), label->width());
+  // And on screen: nothing of it clipped by the box, the panel or the window.
+  EXPECT_EQ(label->visibleRegion().boundingRect(), label->rect());
+  const QRect in_window(label->mapTo(&w, QPoint(0, 0)), label->size());
+  EXPECT_TRUE(w.rect().contains(in_window));
 }

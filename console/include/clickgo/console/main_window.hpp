@@ -1,7 +1,8 @@
 #pragma once
 /// @file main_window.hpp
 /// @brief The console window: video, side panel (robot picker, mode toggle, buttons,
-/// status, mini-map, key help), keyboard handling, settings.
+/// status, mini-map, key help; it scrolls when the window is too short), keyboard handling,
+/// settings. Text is at least 13 pt.
 
 #include <QMainWindow>
 
@@ -30,6 +31,8 @@ class MainWindow : public QMainWindow {
   QString linkText() const;
   QString videoText() const;
   QString navText() const;
+  /// @brief The status box's navigation label (tests: it must show the whole text).
+  QLabel* navLabel() const { return nav_label_; }
   /// @brief Handles a console key; true if it was one (used by the event filter).
   /// Shift + arrows move the keyboard floor cursor, Shift + Page Up / Page Down turn its
   /// final heading (one step per press, no auto-repeat), Enter sends the goal there.

@@ -16,9 +16,9 @@ class MiniMap : public QWidget {
   explicit MiniMap(ConsoleViewModel* model, QWidget* parent = nullptr);
   /// @brief Metres shown from the robot to the nearest edge.
   void setRangeM(double range_m) { range_m_ = range_m; }
-  QSize sizeHint() const override { return {280, 280}; }
-  bool hasHeightForWidth() const override { return true; }
-  int heightForWidth(int w) const override { return w; }
+  /// @brief 160 px tall by default, more when the side panel has room: it gives way first
+  /// in a short window (the map is drawn square in the middle of whatever it gets).
+  QSize sizeHint() const override { return {280, 160}; }
 
  protected:
   void paintEvent(QPaintEvent* event) override;

@@ -20,4 +20,10 @@ QString formatMilliseconds(double seconds);
 /// "turned around (180°)", "facing as now" (0°).
 QString headingWords(double turn_deg);
 
+/// @brief Text with break chances (zero-width spaces, U+200B) inside words longer than 20
+/// characters: after '/', '_', '.', ':', '=', and every 14 characters where there is none.
+/// So a word-wrapped label never runs a long token (a path, a code) off its edge, while
+/// ordinary words are left alone. Apply it before toHtmlEscaped() for rich text.
+QString breakableText(const QString& text);
+
 }  // namespace clickgo::console

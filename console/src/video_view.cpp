@@ -205,11 +205,18 @@ bool VideoView::noticeShown() const {
   return !model_->lastNotice().isEmpty() && model_->now() - model_->lastNoticeS() < 4.0;
 }
 
-double VideoView::noticeBandHeight() const {
+QRectF VideoView::noticeRect() const {
   QFont f = font();
   f.setPointSizeF(15);
   f.setBold(true);
-  return 1.5 * QFontMetricsF(f).height() * 1.8;  // the notice box is centred 1 height up
+  const QFontMetricsF fm(f);
+  const double max_w = std::max(60.0, width() - 20.0);
+  const QRectF text =
+      fm.boundingRect(QRectF(0, 0, max_w - 30.0, 10000.0), Qt::TextWordWrap, model_->lastNotice());
+  QRectF r(0, 0, std::min(max_w, text.width() + 30.0), text.height() + 0.8 * fm.height());
+  r.moveLeft(0.5 * (width() - r.width()));
+  r.moveBottom(height() - 0.9 * fm.height());
+  return r;
 }
 
 QString VideoView::previewLabelText() const {
@@ -302,7 +309,7 @@ void VideoView::paintEvent(QPaintEvent*) {
       p.setClipping(false);
       QRectF label_area(rect());
       if (noticeShown()) {
-        label_area.setBottom(height() - noticeBandHeight() - 6.0);  // keep the notice readable
+        label_area.setBottom(noticeRect().top() - 6.0);  // keep the notice readable
       }
       drawLabel(p, at, labelFor(o), c, label_area, box);
     }
@@ -322,10 +329,7 @@ void VideoView::paintEvent(QPaintEvent*) {
     f.setPointSizeF(15);
     f.setBold(true);
     p.setFont(f);
-    const QFontMetricsF fm(f);
-    QRectF r(0, 0, std::min<double>(width() - 20, fm.horizontalAdvance(model_->lastNotice()) + 30),
-             fm.height() * 1.8);
-    r.moveCenter(QPointF(width() / 2.0, height() - r.height()));
+    const QRectF r = noticeRect();  // grows with the wrapped text: no line is cut off
     p.setPen(Qt::NoPen);
     p.setBrush(QColor(0, 0, 0, 210));
     p.drawRoundedRect(r, 8, 8);

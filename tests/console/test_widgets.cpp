@@ -197,6 +197,35 @@ TEST(VideoView, LostLinkShowsTheBanner) {
   EXPECT_TRUE(r.vm.bannerText().contains("lost"));
 }
 
+TEST(VideoView, ALongNoticeGetsABoxAsTallAsItsLines) {
+  Rig r;
+  VideoView view(&r.vm);
+  view.resize(640, 480);  // scale 1, no black bars: the floor colour everywhere
+  view.show();
+  r.vm.showNotice(
+      "The robot refused the goal: something is in the way of the footprint at that point, "
+      "so click on free floor a little nearer, or turn the final heading with Shift + Page Up "
+      "or Shift + Page Down and press Enter again.");
+  const QImage img = view.grab().toImage().convertToFormat(QImage::Format_RGB32);
+  QRect box;   // the notice's dark box (black at 210/255 over the floor)
+  QRect text;  // its white letters
+  for (int y = 0; y < img.height(); ++y) {
+    for (int x = 0; x < img.width(); ++x) {
+      const QColor c(img.pixel(x, y));
+      if (c.red() < 40 && c.green() < 40 && c.blue() < 40) {
+        box |= QRect(x, y, 1, 1);
+      } else if (c.red() > 250 && c.green() > 250 && c.blue() > 250) {
+        text |= QRect(x, y, 1, 1);
+      }
+    }
+  }
+  ASSERT_FALSE(text.isEmpty());
+  EXPECT_GT(text.height(), 2 * QFontMetrics(view.font()).height());  // it wraps
+  EXPECT_TRUE(box.contains(text)) << "text " << text.top() << ".." << text.bottom() << ", box "
+                                  << box.top() << ".." << box.bottom();
+  EXPECT_LE(box.bottom(), img.height() - 1);
+}
+
 TEST(MainWindow, KeysSwitchModesAndProduceCommands) {
   Rig r;
   MainWindow w(&r.vm);

@@ -37,9 +37,10 @@ class VideoView : public QWidget {
  private:
   std::optional<core::Pixel> toFrame(const QPoint& widget_pos) const;
   QString labelFor(const VideoOverlays& o) const;
-  /// @brief A notice (goal sent, refusal, ...) is shown at the bottom, and how tall its band is.
+  /// @brief A notice (goal sent, refusal, ...) is shown at the bottom, and its box: as wide
+  /// as the text up to the view's width, as tall as the wrapped text.
   bool noticeShown() const;
-  double noticeBandHeight() const;
+  QRectF noticeRect() const;
 
   ConsoleViewModel* model_;
   std::uint64_t last_painted_frame_ = 0;

@@ -84,6 +84,8 @@ TEST(ViewModel, DragSetsTheFinalHeading) {
   r.vm.pressAt(r.pixelOf(2.0, 0.0));
   r.vm.dragTo(r.pixelOf(2.0, 0.8));  // towards the left: heading +90 deg
   EXPECT_FALSE(r.vm.videoOverlays().drag_arrow.empty());
+  ASSERT_TRUE(r.vm.videoOverlays().heading_turn_deg);  // for "Final heading: turned 90° left"
+  EXPECT_NEAR(*r.vm.videoOverlays().heading_turn_deg, 90.0, 1.0);
   EXPECT_TRUE(r.vm.releaseAt(r.pixelOf(2.0, 0.8)));
   ASSERT_EQ(goals.count(), 1);
   const auto g = goals.at(0).at(0).value<transport::CmdGoal>();

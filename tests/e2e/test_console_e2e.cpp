@@ -4,7 +4,7 @@
 // 1. Find the red floor mark on the screen, move the mouse onto its centre, click: the
 //    robot arrives within 15 cm of the mark's centre (agent sim_truth).
 //    Then Esc cancels a clicked goal, and a goal set with the keyboard alone (Shift+arrows
-//    move the floor cursor, Enter) is accepted and cancelled.
+//    move the floor cursor, Shift+Page Up turns its heading, Enter) is accepted and cancelled.
 // 2. Hold the Up key: the robot moves.
 // 3. Kill the console while Up is held: the agent stops the robot within 0.5 s.
 #include <gtest/gtest.h>
@@ -266,13 +266,16 @@ TEST(ConsoleEndToEnd, ClickOnTheMarkArrivesKeysDriveKillStops) {
   }
 
   // Keyboard-only click-to-go: Shift+Up shows the floor cursor 1.5 m ahead, three more move
-  // it to 1.8 m, Shift+Left 10 cm to the left; Enter sends the goal; Esc cancels it.
+  // it to 1.8 m, Shift+Left 10 cm to the left, Shift+Page Up x3 turns its final heading 45°
+  // to the left; Enter sends the goal (with that heading); Esc cancels it.
   {
     run("xdotool mousemove 1395 895");  // the pointer off the video: the keyboard leads
     sleepS(0.5);
     run("xdotool key shift+Up");
     sleepS(0.3);
     run("xdotool key shift+Up shift+Up shift+Up shift+Left");
+    sleepS(0.3);
+    run("xdotool key shift+Prior shift+Prior shift+Prior");
     sleepS(0.8);
     screenshot("console_e2e_keyboard.png");
     const double t_enter = nowS();

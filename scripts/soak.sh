@@ -111,11 +111,20 @@ sample() {
 # early (Esc) or take over with the arrows while it drives.
 cycle=0
 not_sent=0
+stuck=0
+recoveries=0
 while [ $(($(date +%s) - start_s)) -lt "$seconds" ]; do
   kill -0 "$agent_pid" 2>/dev/null || { echo "soak.sh: the agent died" >&2; break; }
   kill -0 "$console_pid" 2>/dev/null || { echo "soak.sh: the console died" >&2; break; }
   xdotool windowactivate --sync "$wid" 2>/dev/null || true
   xdotool mousemove 1395 895
+  if [ "$stuck" -ge 2 ]; then
+    # Two cursors in a row refused (a wall or a person right ahead): do what an operator
+    # does, back up a little and turn around.
+    xdotool keydown Down; sleep 1.2; xdotool keyup Down; sleep 0.3
+    xdotool keydown Left; sleep 3; xdotool keyup Left; sleep 0.3
+    stuck=0; recoveries=$((recoveries + 1))
+  fi
   key=Left; [ $((RANDOM % 2)) -eq 0 ] && key=Right
   xdotool keydown "$key"; sleep "0.$((2 + RANDOM % 8))"; [ $((RANDOM % 2)) -eq 0 ] && sleep 1
   xdotool keyup "$key"
@@ -132,7 +141,8 @@ while [ $(($(date +%s) - start_s)) -lt "$seconds" ]; do
          news=$(grep '"event":"\(nav_state\|goal_refused\)"' "$out/agent.jsonl" | tail -n +$((before + 1)))
          grep -q '"state":"\(arrived\|failed\|cancelled\|idle\)"\|goal_refused' <<<"$news" && break
          # The console refused the cursor (a wall, too far): nothing reached the agent.
-         [ "$i" -ge 6 ] && [ -z "$news" ] && { not_sent=$((not_sent + 1)); break; }
+         [ "$i" -ge 6 ] && [ -z "$news" ] && { not_sent=$((not_sent + 1)); stuck=$((stuck + 1)); break; }
+         [ -n "$news" ] && stuck=0
        done ;;
   esac
   cycle=$((cycle + 1))
@@ -152,7 +162,7 @@ sleep 1
 shm_after=$(ls /dev/shm | wc -l)
 
 {
-  echo "soak: $(awk -v s=$((end_s - start_s)) 'BEGIN { printf "%.2f", s / 3600 }') h on $(basename "$world" .yaml), $cycle operator cycles ($not_sent floor cursors refused by the console)"
+  echo "soak: $(awk -v s=$((end_s - start_s)) 'BEGIN { printf "%.2f", s / 3600 }') h on $(basename "$world" .yaml), $cycle operator cycles ($not_sent floor cursors refused by the console, $recoveries back-up-and-turn recoveries)"
   awk -F'\t' 'NR == 2 { a0 = $3; c0 = $5 } NR > 1 {
       n++; a = $3; c = $5; if ($3 > amax) amax = $3; if ($5 > cmax) cmax = $5
       acpu += $4; ccpu += $6; fps += $7; if ($7 < fmin || n == 1) fmin = $7

@@ -9,7 +9,7 @@ obstacles:
   - {type: cylinder, center_m: [-1.8, 2.0], radius_m: 0.25, height_m: 0.9}               # chair
   - {type: cylinder, center_m: [1.5, -2.2], radius_m: 0.3, height_m: 1.2}                # plant
 movers:
-  - {radius_m: 0.25, height_m: 1.7, speed_mps: 0.4, path_m: [[-4.0, 3.3], [4.0, 3.3]]}   # person
+  - {radius_m: 0.25, height_m: 1.7, speed_mps: 0.4, path_m: [[-3.5, 2.6], [3.5, 2.6]]}   # person
 floor_marks:
   - {center_m: [2.0, 0.0], size_m: [1.0, 0.6], yaw_deg: 0, color_rgb: [220, 30, 30]}
 start: {x_m: 0.0, y_m: 0.0, yaw_deg: 0}

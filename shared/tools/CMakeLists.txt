@@ -8,3 +8,6 @@ target_link_libraries(clickgo_project_lib
 
 add_executable(clickgo-project project/main.cpp)
 target_link_libraries(clickgo-project PRIVATE clickgo_project_lib clickgo_warnings)
+
+# clickgo-calibrate: camera calibration from checkerboard pictures -> camera_info YAML.
+add_subdirectory(calibrate)

@@ -193,26 +193,49 @@ void phaseProcess(const std::string& robot, const std::string& world, double sec
   j["exit_code_on_sigterm"] = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-void phaseInProcess(const std::string& robot, const std::string& world, int trials, int domain,
-                    Figures& fig) {
+/// An agent service in this process and a console client beside it, connected.
+struct InProcess {
+  explicit InProcess(const clickgo::service::AgentOptions& o)
+      : agent(o, log), client(clientOptions(o)) {
+    agent.start();
+  }
+  static clickgo::service::ConsoleClientOptions clientOptions(
+      const clickgo::service::AgentOptions& o) {
+    clickgo::service::ConsoleClientOptions c;
+    c.domain_id = o.domain_id;
+    c.robot_id = o.robot_id;
+    c.loopback_only = true;
+    return c;
+  }
+  /// The description received and the link up (the client's heartbeats arrived).
+  bool connect(clickgo::transport::RobotDescription* desc) {
+    return client.waitForDescription(60.0, desc) &&
+           waitUntil([&] { return agent.snapshot().link == "up"; }, 10.0);
+  }
+  std::ostringstream log;  ///< JSON lines (log_json) land here, not on the terminal
+  clickgo::service::AgentService agent;
+  ConsoleClient client;
+};
+
+clickgo::service::AgentOptions inProcessOptions(const std::string& robot, const std::string& world,
+                                                const std::string& robot_id, int domain) {
   clickgo::service::AgentOptions o;
   o.robot_file = robot;
   o.world_file = world;
-  o.robot_id = "probein" + std::to_string(getpid());
+  o.robot_id = robot_id;
   o.domain_id = domain;
   o.loopback_only = true;
-  o.log_json = true;  // into the string stream below, not onto the terminal
-  std::ostringstream log;
-  clickgo::service::AgentService agent(o, log);
-  agent.start();
-  clickgo::service::ConsoleClientOptions c;
-  c.domain_id = domain;
-  c.robot_id = o.robot_id;
-  c.loopback_only = true;
-  ConsoleClient client(c);
+  o.log_json = true;
+  return o;
+}
+
+void phaseInProcess(const std::string& robot, const std::string& world, int trials, int domain,
+                    Figures& fig) {
+  InProcess run(inProcessOptions(robot, world, "probein" + std::to_string(getpid()), domain));
+  auto& agent = run.agent;
+  auto& client = run.client;
   clickgo::transport::RobotDescription desc;
-  if (!client.waitForDescription(60.0, &desc) ||
-      !waitUntil([&] { return agent.snapshot().link == "up"; }, 10.0)) {
+  if (!run.connect(&desc)) {
     std::cerr << "probe: in-process agent not reachable\n";
     return;
   }
@@ -280,29 +303,17 @@ void phaseAccuracy(const std::string& robot, const std::string& world_file, int 
   std::vector<double> err_m, dyaw_rad, time_s;
   int arrived = 0, failed = 0, collided = 0;
   for (int i = 0; i < trials; ++i) {
-    clickgo::service::AgentOptions o;
-    o.robot_file = robot;
-    o.world_file = world_file;
-    o.robot_id = "probeacc" + std::to_string(getpid()) + "_" + std::to_string(i);
-    o.domain_id = domain;
-    o.loopback_only = true;
-    o.log_json = true;
+    auto o = inProcessOptions(
+        robot, world_file, "probeacc" + std::to_string(getpid()) + "_" + std::to_string(i), domain);
     o.realtime_factor = realtime_factor;
     o.sim_noise = noise;  // realistic: a new draw of calibration/odometry/lidar errors per trial
     o.sim_seed = static_cast<std::uint64_t>(i + 1);
-    std::ostringstream log;
-    clickgo::service::AgentService agent(o, log);
-    agent.start();
-    clickgo::service::ConsoleClientOptions c;
-    c.domain_id = domain;
-    c.robot_id = o.robot_id;
-    c.loopback_only = true;
-    ConsoleClient client(c);
+    InProcess run(o);
+    auto& agent = run.agent;
+    auto& client = run.client;
     clickgo::transport::RobotDescription desc;
     clickgo::transport::VideoFrame frame;
-    if (!client.waitForDescription(60.0, &desc) ||
-        !waitUntil([&] { return agent.snapshot().link == "up"; }, 10.0) ||
-        !client.waitForFrame(10.0, &frame)) {
+    if (!run.connect(&desc) || !client.waitForFrame(10.0, &frame)) {
       throw std::runtime_error("the in-process agent is not reachable");
     }
     // Where the goal really appears (the true camera, which differs from the robot file's

@@ -36,6 +36,10 @@ int main(int argc, char** argv) {
   std::string nav_config;
   app.add_option("--nav-config", nav_config, "navigator ini (default resources/nav/reactive.ini)");
   bool direct_goal = false;
+  bool table = false;
+  app.add_flag("--table", table,
+               "also print one row per trial in the paper's format (x, y cm, f rad, t s), "
+               "the paper's rows beside them on its worlds");
   app.add_flag("--direct-goal", direct_goal,
                "give the world's goal on the floor instead of a simulated click");
   try {
@@ -69,6 +73,8 @@ int main(int argc, char** argv) {
     std::cerr << "\n";
     const bench::Summary summary = bench::summarize(world, robot, results);
     std::cout << bench::humanTable(world, summary);
+    if (table)
+      std::cout << "\n" << bench::paperStyleTable(world, results);
     if (!json_out.empty()) {
       std::ofstream out(json_out);
       if (!out) {

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "clickgo/bench/runner.hpp"
@@ -34,6 +36,30 @@ const std::vector<Row> kTable6 = {{-4.0, 5.4, NAN, 17.7},  {-2.7, -5.7, NAN, 18.
                                   {-3.7, 0.0, NAN, 10.5},  {-3.2, 3.6, NAN, 10.1},
                                   {-0.2, 9.8, NAN, 13.3},  {0.9, 8.1, NAN, 13.0}};
 
+const std::vector<Row>* tableOf(const std::string& world_name, std::string* name) {
+  if (world_name == "open_space") {
+    *name = "Table 2";
+    return &kTable2;
+  }
+  if (world_name == "doorway") {
+    *name = "Table 4";
+    return &kTable4;
+  }
+  if (world_name == "block") {
+    *name = "Table 6";
+    return &kTable6;
+  }
+  return nullptr;
+}
+
+std::string cell(double v, const char* format) {
+  if (std::isnan(v))
+    return "—";
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), format, v);
+  return buf;
+}
+
 PaperFigures figuresOf(const std::string& name, const std::vector<Row>& rows) {
   PaperFigures f;
   f.table = name;
@@ -59,13 +85,34 @@ PaperFigures figuresOf(const std::string& name, const std::vector<Row>& rows) {
 }  // namespace
 
 std::optional<PaperFigures> paperFigures(const std::string& world_name) {
-  if (world_name == "open_space")
-    return figuresOf("Table 2", kTable2);
-  if (world_name == "doorway")
-    return figuresOf("Table 4", kTable4);
-  if (world_name == "block")
-    return figuresOf("Table 6", kTable6);
-  return std::nullopt;
+  std::string name;
+  const std::vector<Row>* rows = tableOf(world_name, &name);
+  if (rows == nullptr)
+    return std::nullopt;
+  return figuresOf(name, *rows);
+}
+
+std::string paperStyleTable(const sim::World& world, const std::vector<TrialResult>& trials) {
+  std::string name;
+  const std::vector<Row>* paper = tableOf(world.name, &name);
+  std::string out = "| # | x, cm | y, cm | f, rad | t, sec |";
+  out += paper ? " paper (" + name + "): x, cm | y, cm | f, rad | t, sec |\n" : "\n";
+  out += paper ? "|---|---|---|---|---|---|---|---|---|\n" : "|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    const TrialResult& r = trials[i];
+    const std::string t = r.success ? cell(r.time_s, "%.1f") : "failed: " + r.reason;
+    out += "| " + std::to_string(i + 1) + " | " + cell(100.0 * r.dx_m, "%.1f") + " | " +
+           cell(100.0 * r.dy_m, "%.1f") + " | " + cell(r.dyaw_rad, "%.3f") + " | " + t + " |";
+    if (paper && i < paper->size()) {
+      const Row& p = (*paper)[i];
+      out += " " + cell(p.x_cm, "%.1f") + " | " + cell(p.y_cm, "%.1f") + " | " +
+             cell(p.f_rad, "%.2f") + " | " + cell(p.t_s, "%.1f") + " |";
+    } else if (paper) {
+      out += " | | | |";
+    }
+    out += "\n";
+  }
+  return out;
 }
 
 }  // namespace clickgo::bench

@@ -89,4 +89,9 @@ nlohmann::json toJson(const sim::World& world, const std::string& robot_file,
 /// @brief The human table: ClickGo's figures beside the paper's.
 std::string humanTable(const sim::World& world, const Summary& summary);
 
+/// @brief One row per trial in the paper's format (x, y in cm in the goal's frame, f in rad,
+/// t in s; Markdown), with the paper's row of the same number beside it on the paper's
+/// worlds (Tables 2, 4, 6), so a run can be read against the paper row by row.
+std::string paperStyleTable(const sim::World& world, const std::vector<TrialResult>& trials);
+
 }  // namespace clickgo::bench

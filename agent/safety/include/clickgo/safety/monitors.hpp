@@ -12,19 +12,18 @@ namespace clickgo::safety {
 /// Tolerance of the timeout comparisons (sums of clock steps are not exact).
 constexpr double kTimeEpsilon_s = 1e-9;
 
-/// @brief No command for timeout_s -> expired (the robot must stop).
-class CommandWatchdog {
+/// @brief Expired when nothing happened yet, or the last event is timeout_s old or older.
+class Deadline {
  public:
-  explicit CommandWatchdog(double timeout_s = 0.3) : timeout_s_(timeout_s) {}
-  /// @brief A command arrived at now_s.
-  void feed(double now_s) { last_s_ = now_s; }
-  /// @brief Forget the last command (expired until the next feed).
+  explicit Deadline(double timeout_s) : timeout_s_(timeout_s) {}
+  /// @brief The event happened at now_s.
+  void restart(double now_s) { last_s_ = now_s; }
+  /// @brief Forget the last event (expired until the next one).
   void clear() { last_s_.reset(); }
-  /// @brief True when no command was fed, or the last is timeout_s old or older.
   bool expired(double now_s) const {
     return !last_s_ || now_s - *last_s_ >= timeout_s_ - kTimeEpsilon_s;
   }
-  std::optional<double> lastFeed() const { return last_s_; }
+  std::optional<double> last() const { return last_s_; }
   double timeout() const { return timeout_s_; }
 
  private:
@@ -32,20 +31,23 @@ class CommandWatchdog {
   std::optional<double> last_s_;
 };
 
-/// @brief A sensor stream that must keep arriving (lidar: 0.5 s).
-class StalenessMonitor {
+/// @brief No command for timeout_s -> expired (the robot must stop).
+class CommandWatchdog : public Deadline {
  public:
-  explicit StalenessMonitor(double timeout_s = 0.5) : timeout_s_(timeout_s) {}
-  void onSample(double now_s) { last_s_ = now_s; }
-  /// @brief Stale when nothing arrived yet or the last sample is timeout_s old.
-  bool stale(double now_s) const {
-    return !last_s_ || now_s - *last_s_ >= timeout_s_ - kTimeEpsilon_s;
-  }
-  std::optional<double> lastSample() const { return last_s_; }
+  explicit CommandWatchdog(double timeout_s = 0.3) : Deadline(timeout_s) {}
+  /// @brief A command arrived at now_s.
+  void feed(double now_s) { restart(now_s); }
+  std::optional<double> lastFeed() const { return last(); }
+};
 
- private:
-  double timeout_s_;
-  std::optional<double> last_s_;
+/// @brief A sensor stream that must keep arriving (lidar: 0.5 s); stale when nothing arrived
+/// yet or the last sample is timeout_s old.
+class StalenessMonitor : public Deadline {
+ public:
+  explicit StalenessMonitor(double timeout_s = 0.5) : Deadline(timeout_s) {}
+  void onSample(double now_s) { restart(now_s); }
+  bool stale(double now_s) const { return expired(now_s); }
+  std::optional<double> lastSample() const { return last(); }
 };
 
 enum class LinkState { never, up, lost };

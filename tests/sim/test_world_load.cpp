@@ -194,6 +194,7 @@ TEST(WorldLoad, FileLevelErrorsNameTheFile) {
   } catch (const core::ConfigError& e) {
     EXPECT_EQ(e.file(), syntax);
     EXPECT_NE(std::string(e.what()).find("syntax"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("line 2, column"), std::string::npos) << e.what();
   }
   EXPECT_THROW(loadWorld(writeTemp("- just\n- a list\n")), core::ConfigError);
 }

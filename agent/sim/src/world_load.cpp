@@ -5,12 +5,11 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <string>
 
 #include "clickgo/core/robot_config.hpp"
+#include "clickgo/core/yaml_file.hpp"
 #include "clickgo/sim/world.hpp"
 
 namespace clickgo::sim {
@@ -250,21 +249,7 @@ core::Pose2D readPose(const Reader& root, const std::string& name, const World& 
 }  // namespace
 
 World loadWorld(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) {
-    throw ConfigError(path, "", "cannot open the world file");
-  }
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  YAML::Node doc;
-  try {
-    doc = YAML::Load(buffer.str());
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path, "", std::string("YAML syntax error: ") + e.what());
-  }
-  if (!doc || doc.IsNull()) {
-    throw ConfigError(path, "", "the world file is empty");
-  }
+  const YAML::Node doc = core::loadYamlFile(path);  // unreadable, syntax (line, column), empty
   if (!doc.IsMap()) {
     throw ConfigError(path, "", "the world file must be a YAML map");
   }

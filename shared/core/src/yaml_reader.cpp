@@ -22,30 +22,6 @@ std::string describe(const YAML::Node& n) {
 
 }  // namespace
 
-YAML::Node loadYamlFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw ConfigError(path, "", "cannot open the file (missing or unreadable)");
-  }
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(path, "",
-                      "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ", column " +
-                          std::to_string(e.mark.column + 1) + ": " + e.msg);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path, "", std::string("cannot parse YAML: ") + e.what());
-  }
-  if (!root.IsDefined() || root.IsNull()) {
-    throw ConfigError(path, "", "the file is empty");
-  }
-  return root;
-}
-
 Field rootOf(const std::string& path) {
   Field root(path, "", loadYamlFile(path));
   if (!root.node().IsMap()) {
@@ -147,3 +123,31 @@ std::string Field::asString() const {
 }
 
 }  // namespace clickgo::core::detail
+
+namespace clickgo::core {
+
+YAML::Node loadYamlFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw ConfigError(path, "", "cannot open the file (missing or unreadable)");
+  }
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(path, "",
+                      "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ", column " +
+                          std::to_string(e.mark.column + 1) + ": " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path, "", std::string("cannot parse YAML: ") + e.what());
+  }
+  if (!root.IsDefined() || root.IsNull()) {
+    throw ConfigError(path, "", "the file is empty");
+  }
+  return root;
+}
+
+}  // namespace clickgo::core

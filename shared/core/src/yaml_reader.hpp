@@ -9,12 +9,11 @@
 #include <vector>
 
 #include "clickgo/core/robot_config.hpp"
+#include "clickgo/core/yaml_file.hpp"
 
 namespace clickgo::core::detail {
 
-/// @brief Reads one YAML file; refuses a missing/unreadable file, a syntax error (with
-/// line and column) and an empty document.
-YAML::Node loadYamlFile(const std::string& path);
+using core::loadYamlFile;
 
 /// @brief A node plus the file and dotted key it came from.
 class Field {

@@ -11,8 +11,6 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <optional>
-#include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -66,10 +64,21 @@ class Cli {
   int run(int argc, char** argv);
 
  private:
+  /// Each step returns an exit code to stop with, or kContinue.
+  static constexpr int kContinue = -1;
   int parse(int argc, char** argv);
+  int checkOptions();
+  int loadPictures();
+  int collectViews();
+  int writeYaml(const CalibrationResult& r);
   /// Prints "clickgo-calibrate: error: MESSAGE" (and the JSON refusal); returns exit 2.
   int refuse(const std::string& code, const std::string& message);
   void report(const std::string& line) { std::fprintf(report_, "%s\n", line.c_str()); }
+  /// One line per picture: found (with its error and tilt when `r` is given) or not.
+  void reportPictures(const CalibrationResult* r);
+  void reportResult(const CalibrationResult& r, const Coverage& coverage);
+  Json summary(const CalibrationResult& r, const Coverage& coverage,
+               const std::vector<std::string>& warnings) const;
   /// Reads picture i and, when it has the `expected` size (any: nullopt), searches it.
   ImageResult readAndDetect(size_t i, std::optional<cv::Size> expected) const;
   std::vector<ImageResult> readAndDetectAll() const;
@@ -80,6 +89,12 @@ class Cli {
   std::FILE* err_;
   std::FILE* report_ = nullptr;
   Options o_;
+  std::vector<ImageResult> pictures_;
+  cv::Size size_;
+  std::vector<std::vector<cv::Point2f>> views_;  ///< corners of the pictures with a board
+  std::vector<std::string> view_names_;
+  std::vector<size_t> view_of_picture_;  ///< index into views_, SIZE_MAX when not found
+  std::vector<std::string> not_found_;
 };
 
 int Cli::parse(int argc, char** argv) {
@@ -120,7 +135,7 @@ int Cli::parse(int argc, char** argv) {
     std::fprintf(err_, "clickgo-calibrate: %s\nRun with --help for usage.\n", e.what());
     return kCalibrateUsage;
   }
-  return -1;
+  return kContinue;
 }
 
 int Cli::refuse(const std::string& code, const std::string& message) {
@@ -227,11 +242,7 @@ std::vector<ImageResult> Cli::readAndDetectAll() const {
   return results;
 }
 
-int Cli::run(int argc, char** argv) {
-  if (const int code = parse(argc, argv); code >= 0) {
-    return code;
-  }
-  report_ = (o_.out_file.empty() || o_.json_file == "-") ? err_ : out_;
+int Cli::checkOptions() {
   std::string why;
   if (!parseBoardSize(o_.board_text, o_.board.cols, o_.board.rows, why)) {
     return refuse("bad_usage", "--board " + why);
@@ -267,7 +278,10 @@ int Cli::run(int argc, char** argv) {
       return refuse("bad_usage", "--show " + o_.show_dir + ": cannot create the folder");
     }
   }
+  return kContinue;
+}
 
+int Cli::loadPictures() {
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
   // Missing files first (cheap), then the pictures that do not decode.
   std::string unreadable;
@@ -277,109 +291,97 @@ int Cli::run(int argc, char** argv) {
       unreadable += "\n  " + file + (fs::exists(file, ec) ? " is not a file" : " does not exist");
     }
   }
-  std::vector<ImageResult> results;
   if (unreadable.empty()) {
-    results = readAndDetectAll();
-    for (size_t i = 0; i < results.size(); ++i) {
-      if (!results[i].problem.empty()) {
-        unreadable += "\n  " + o_.images[i] + " " + results[i].problem;
+    pictures_ = readAndDetectAll();
+    for (size_t i = 0; i < pictures_.size(); ++i) {
+      if (!pictures_[i].problem.empty()) {
+        unreadable += "\n  " + o_.images[i] + " " + pictures_[i].problem;
       }
     }
   }
   if (!unreadable.empty()) {
     return refuse("unreadable_image", "cannot read these images:" + unreadable);
   }
-  const cv::Size size = results[0].size;
+  size_ = pictures_[0].size;
   std::string mismatched;
-  for (size_t i = 1; i < results.size(); ++i) {
-    if (results[i].size != size) {
-      mismatched += "\n  " + o_.images[i] + " is " + sizeText(results[i].size);
+  for (size_t i = 1; i < pictures_.size(); ++i) {
+    if (pictures_[i].size != size_) {
+      mismatched += "\n  " + o_.images[i] + " is " + sizeText(pictures_[i].size);
     }
   }
   if (!mismatched.empty()) {
     return refuse("size_mismatch",
                   "all pictures must come from one camera at one resolution, but " + o_.images[0] +
-                      " is " + sizeText(size) + " and" + mismatched);
+                      " is " + sizeText(size_) + " and" + mismatched);
   }
+  for (const auto& p : pictures_) {
+    if (!p.show_error.empty()) {
+      return refuse("bad_usage", "--show: " + p.show_error);
+    }
+  }
+  return kContinue;
+}
 
-  report("clickgo-calibrate: " + std::to_string(o_.images.size()) + " pictures " + sizeText(size) +
-         ", board " + std::to_string(o_.board.cols) + "x" + std::to_string(o_.board.rows) +
-         " inner corners, " + num("%g", o_.board.square_m) + " m squares");
-  std::vector<std::vector<cv::Point2f>> views;
-  std::vector<std::string> view_names;
-  std::vector<size_t> view_index(results.size(), SIZE_MAX);
-  std::vector<std::string> not_found;
-  for (size_t i = 0; i < results.size(); ++i) {
-    if (!results[i].show_error.empty()) {
-      return refuse("bad_usage", "--show: " + results[i].show_error);
-    }
-    if (results[i].corners.empty()) {
-      not_found.push_back(o_.images[i]);
+int Cli::collectViews() {
+  view_of_picture_.assign(pictures_.size(), SIZE_MAX);
+  for (size_t i = 0; i < pictures_.size(); ++i) {
+    if (pictures_[i].corners.empty()) {
+      not_found_.push_back(o_.images[i]);
     } else {
-      view_index[i] = views.size();
-      views.push_back(results[i].corners);
-      view_names.push_back(o_.images[i]);
+      view_of_picture_[i] = views_.size();
+      views_.push_back(pictures_[i].corners);
+      view_names_.push_back(o_.images[i]);
     }
   }
-  if (views.size() < static_cast<size_t>(o_.min_views)) {
-    std::string msg = "only " + std::to_string(views.size()) + " of " +
-                      std::to_string(o_.images.size()) +
-                      " pictures show the whole board (at least " + std::to_string(o_.min_views) +
-                      " are required; " + kViewsAdvice + ")";
-    if (!not_found.empty()) {
-      msg += ". Board not found in:";
-      for (const auto& f : not_found) {
-        msg += "\n  " + f;
-      }
-      msg += "\nCheck that --board " + o_.board_text +
-             " counts INNER corners (squares - 1 along each side), that the whole board with "
-             "its white border is in the picture, and that the picture is sharp";
-      if (!o_.show_dir.empty()) {
-        msg += " (see the pictures in " + o_.show_dir + ")";
-      }
-    }
-    return refuse("too_few_views", msg);
+  if (views_.size() >= static_cast<size_t>(o_.min_views)) {
+    return kContinue;
   }
+  reportPictures(nullptr);
+  std::string msg = "only " + std::to_string(views_.size()) + " of " +
+                    std::to_string(o_.images.size()) + " pictures show the whole board (at least " +
+                    std::to_string(o_.min_views) + " are required; " + kViewsAdvice + ")";
+  if (!not_found_.empty()) {
+    msg += ". Board not found in:";
+    for (const auto& f : not_found_) {
+      msg += "\n  " + f;
+    }
+    msg += "\nCheck that --board " + o_.board_text +
+           " counts INNER corners (squares - 1 along each side), that the whole board with "
+           "its white border is in the picture, and that the picture is sharp";
+    if (!o_.show_dir.empty()) {
+      msg += " (see the pictures in " + o_.show_dir + ")";
+    }
+  }
+  return refuse("too_few_views", msg);
+}
 
-  const CalibrationResult r = calibrate(views, o_.board, size);
-  Json images = Json::array();
-  for (size_t i = 0; i < results.size(); ++i) {
-    const bool found = view_index[i] != SIZE_MAX;
-    const int digits = static_cast<int>(std::to_string(results.size()).size());
-    char tag_buf[48];
-    std::snprintf(tag_buf, sizeof tag_buf, "  [%*zu/%zu] ", digits, i + 1, results.size());
-    const std::string tag = tag_buf;
-    if (found) {
-      const double e = r.view_rms_px[view_index[i]];
-      report(tag + o_.images[i] + ": board found, reprojection error " + num("%.3f", e) +
-             " px, tilt " + num("%.0f", r.view_tilt_deg[view_index[i]]) + " deg");
-      images.push_back({{"file", o_.images[i]},
-                        {"found", true},
-                        {"rms_px", e},
-                        {"tilt_deg", r.view_tilt_deg[view_index[i]]}});
-    } else {
+void Cli::reportPictures(const CalibrationResult* r) {
+  const int digits = static_cast<int>(std::to_string(pictures_.size()).size());
+  for (size_t i = 0; i < pictures_.size(); ++i) {
+    char tag[48];
+    std::snprintf(tag, sizeof tag, "  [%*zu/%zu] ", digits, i + 1, pictures_.size());
+    const size_t v = view_of_picture_[i];
+    if (v == SIZE_MAX) {
       report(tag + o_.images[i] + ": board NOT found, skipped");
-      images.push_back({{"file", o_.images[i]}, {"found", false}});
+    } else if (r == nullptr) {
+      report(tag + o_.images[i] + ": board found");
+    } else {
+      report(tag + o_.images[i] + ": board found, reprojection error " +
+             num("%.3f", r->view_rms_px[v]) + " px, tilt " + num("%.0f", r->view_tilt_deg[v]) +
+             " deg");
     }
   }
-  const std::vector<std::string> degenerate = degenerateReasons(r, o_.max_rms_px);
-  if (!degenerate.empty()) {
-    std::string msg = "the calibration is not usable, nothing written:";
-    for (const auto& d : degenerate) {
-      msg += "\n  " + d;
-    }
-    return refuse("degenerate", msg);
-  }
+}
 
-  const Coverage coverage = coverageOf(views, size);
-  const std::vector<std::string> warnings = qualityWarnings(r, coverage, view_names);
+void Cli::reportResult(const CalibrationResult& r, const Coverage& coverage) {
   const auto& d = r.distortion;
-  report("Result from " + std::to_string(views.size()) + " views (" +
-         std::to_string(not_found.size()) + " skipped), " + sizeText(size) + ":");
-  report("  fx " + num("%.2f", r.fx) + " +/- " + num("%.2f", r.intrinsics_std[0]) + "  fy " +
-         num("%.2f", r.fy) + " +/- " + num("%.2f", r.intrinsics_std[1]) + " px");
-  report("  cx " + num("%.2f", r.cx) + " +/- " + num("%.2f", r.intrinsics_std[2]) + "  cy " +
-         num("%.2f", r.cy) + " +/- " + num("%.2f", r.intrinsics_std[3]) + " px");
+  const auto& sd = r.intrinsics_std;
+  report("Result from " + std::to_string(views_.size()) + " views (" +
+         std::to_string(not_found_.size()) + " skipped), " + sizeText(size_) + ":");
+  report("  fx " + num("%.2f", r.fx) + " +/- " + num("%.2f", sd[0]) + "  fy " + num("%.2f", r.fy) +
+         " +/- " + num("%.2f", sd[1]) + " px");
+  report("  cx " + num("%.2f", r.cx) + " +/- " + num("%.2f", sd[2]) + "  cy " + num("%.2f", r.cy) +
+         " +/- " + num("%.2f", sd[3]) + " px");
   report("  k1 " + num("%.5f", d[0]) + "  k2 " + num("%.5f", d[1]) + "  p1 " + num("%.5f", d[2]) +
          "  p2 " + num("%.5f", d[3]) + "  k3 " + num("%.5f", d[4]));
   report("  RMS reprojection error " + num("%.3f", r.rms_px) + " px (" +
@@ -389,75 +391,138 @@ int Cli::run(int argc, char** argv) {
          ")");
   const auto& cc = coverage.cell_corners;
   report("  corners per third of the image (columns left..right, rows top..bottom):");
-  for (int row = 0; row < 3; ++row) {
-    report("    " + num("%6.0f", cc[static_cast<size_t>(row * 3)]) +
-           num("%6.0f", cc[static_cast<size_t>(row * 3 + 1)]) +
-           num("%6.0f", cc[static_cast<size_t>(row * 3 + 2)]));
+  for (size_t row = 0; row < 3; ++row) {
+    report("    " + num("%6.0f", cc[row * 3]) + num("%6.0f", cc[row * 3 + 1]) +
+           num("%6.0f", cc[row * 3 + 2]));
   }
-  for (const auto& w : warnings) {
-    std::fprintf(err_, "clickgo-calibrate: warning: %s\n", w.c_str());
-  }
-  std::fflush(err_);
+}
 
+int Cli::writeYaml(const CalibrationResult& r) {
   const std::string yaml = cameraInfoYaml(
       r, o_.camera_name,
-      {"camera_info written by clickgo-calibrate from " + std::to_string(views.size()) +
+      {"camera_info written by clickgo-calibrate from " + std::to_string(views_.size()) +
        " views of a " + std::to_string(o_.board.cols) + "x" + std::to_string(o_.board.rows) +
        " board (" + num("%g", o_.board.square_m) + " m squares), RMS reprojection error " +
        num("%.3f", r.rms_px) + " px."});
   if (o_.out_file.empty()) {
     std::fputs(yaml.c_str(), out_);
     std::fflush(out_);
-  } else {
-    std::ofstream f(o_.out_file);
-    f << yaml;
-    f.close();
-    if (!f) {
-      std::fprintf(err_, "clickgo-calibrate: error: cannot write --out %s\n", o_.out_file.c_str());
-      return kCalibrateFail;
-    }
-    // Read it back with the loader every ClickGo program uses.
-    try {
-      const core::CameraIntrinsics k = core::loadCameraInfo(o_.out_file);
-      if (k.width_px != r.width_px || std::abs(k.fx - r.fx) > 1e-6 * r.fx) {
-        throw std::runtime_error("values differ after reading back");
-      }
-    } catch (const std::exception& e) {
-      std::fprintf(err_, "clickgo-calibrate: error: %s does not read back: %s\n",
-                   o_.out_file.c_str(), e.what());
-      return kCalibrateFail;
-    }
-    report("Wrote " + o_.out_file +
-           ". Name it in your robot file as camera.calibration, then check a few clicks with "
-           "clickgo-project (docs/CALIBRATE.md).");
+    return kContinue;
   }
-  if (!o_.json_file.empty()) {
-    Json j{
-        {"ok", true},
-        {"image_width", r.width_px},
-        {"image_height", r.height_px},
-        {"board",
-         {{"cols", o_.board.cols}, {"rows", o_.board.rows}, {"square_m", o_.board.square_m}}},
-        {"views_used", views.size()},
-        {"views_skipped", not_found.size()},
-        {"fx", r.fx},
-        {"fy", r.fy},
-        {"cx", r.cx},
-        {"cy", r.cy},
-        {"distortion", std::vector<double>(d.begin(), d.end())},
-        {"std_fx_fy_cx_cy", std::vector<double>(r.intrinsics_std.begin(), r.intrinsics_std.end())},
-        {"std_distortion", std::vector<double>(r.distortion_std.begin(), r.distortion_std.end())},
-        {"rms_px", r.rms_px},
-        {"coverage_cells", std::vector<int>(cc.begin(), cc.end())},
-        {"coverage_max_radius_fraction", coverage.max_radius_fraction},
-        {"images", images},
-        {"warnings", warnings}};
-    if (!o_.out_file.empty()) {
-      j["out"] = o_.out_file;
+  std::ofstream f(o_.out_file);
+  f << yaml;
+  f.close();
+  if (!f) {
+    std::fprintf(err_, "clickgo-calibrate: error: cannot write --out %s\n", o_.out_file.c_str());
+    return kCalibrateFail;
+  }
+  // Read it back with the loader every ClickGo program uses.
+  try {
+    const core::CameraIntrinsics k = core::loadCameraInfo(o_.out_file);
+    const auto& d = r.distortion;
+    const auto& kd = k.distortion;
+    const double got[] = {k.fx, k.fy, k.cx, k.cy, kd[0], kd[1], kd[2], kd[3], kd[4]};
+    const double want[] = {r.fx, r.fy, r.cx, r.cy, d[0], d[1], d[2], d[3], d[4]};
+    bool same =
+        k.width_px == r.width_px && k.height_px == r.height_px && k.camera_name == o_.camera_name;
+    for (size_t i = 0; i < std::size(got); ++i) {
+      same = same && std::abs(got[i] - want[i]) <= 1e-8 * (1.0 + std::abs(want[i]));
     }
-    if (!writeJson(j)) {
-      return kCalibrateFail;
+    if (!same) {
+      throw std::runtime_error("the values read back differ from the result");
     }
+  } catch (const std::exception& e) {
+    std::fprintf(err_, "clickgo-calibrate: error: %s does not read back: %s\n", o_.out_file.c_str(),
+                 e.what());
+    return kCalibrateFail;
+  }
+  report("Wrote " + o_.out_file +
+         ". Name it in your robot file as camera.calibration, then check a few clicks with "
+         "clickgo-project (docs/CALIBRATE.md).");
+  return kContinue;
+}
+
+Json Cli::summary(const CalibrationResult& r, const Coverage& coverage,
+                  const std::vector<std::string>& warnings) const {
+  Json images = Json::array();
+  for (size_t i = 0; i < pictures_.size(); ++i) {
+    const size_t v = view_of_picture_[i];
+    if (v == SIZE_MAX) {
+      images.push_back({{"file", o_.images[i]}, {"found", false}});
+    } else {
+      images.push_back({{"file", o_.images[i]},
+                        {"found", true},
+                        {"rms_px", r.view_rms_px[v]},
+                        {"tilt_deg", r.view_tilt_deg[v]}});
+    }
+  }
+  const auto vec = [](const auto& a) { return std::vector<double>(a.begin(), a.end()); };
+  Json j{{"ok", true},
+         {"image_width", r.width_px},
+         {"image_height", r.height_px},
+         {"board",
+          {{"cols", o_.board.cols}, {"rows", o_.board.rows}, {"square_m", o_.board.square_m}}},
+         {"views_used", views_.size()},
+         {"views_skipped", not_found_.size()},
+         {"fx", r.fx},
+         {"fy", r.fy},
+         {"cx", r.cx},
+         {"cy", r.cy},
+         {"distortion", vec(r.distortion)},
+         {"std_fx_fy_cx_cy", vec(r.intrinsics_std)},
+         {"std_distortion", vec(r.distortion_std)},
+         {"rms_px", r.rms_px},
+         {"coverage_cells",
+          std::vector<int>(coverage.cell_corners.begin(), coverage.cell_corners.end())},
+         {"coverage_max_radius_fraction", coverage.max_radius_fraction},
+         {"images", images},
+         {"warnings", warnings}};
+  if (!o_.out_file.empty()) {
+    j["out"] = o_.out_file;
+  }
+  return j;
+}
+
+int Cli::run(int argc, char** argv) {
+  if (const int code = parse(argc, argv); code != kContinue) {
+    return code;
+  }
+  report_ = (o_.out_file.empty() || o_.json_file == "-") ? err_ : out_;
+  if (const int code = checkOptions(); code != kContinue) {
+    return code;
+  }
+  if (const int code = loadPictures(); code != kContinue) {
+    return code;
+  }
+  report("clickgo-calibrate: " + std::to_string(o_.images.size()) + " pictures " + sizeText(size_) +
+         ", board " + std::to_string(o_.board.cols) + "x" + std::to_string(o_.board.rows) +
+         " inner corners, " + num("%g", o_.board.square_m) + " m squares");
+  if (const int code = collectViews(); code != kContinue) {
+    return code;
+  }
+
+  const CalibrationResult r = calibrate(views_, o_.board, size_);
+  reportPictures(&r);
+  const std::vector<std::string> degenerate = degenerateReasons(r, o_.max_rms_px);
+  if (!degenerate.empty()) {
+    std::string msg = "the calibration is not usable, nothing written:";
+    for (const auto& d : degenerate) {
+      msg += "\n  " + d;
+    }
+    return refuse("degenerate", msg);
+  }
+  const Coverage coverage = coverageOf(views_, size_);
+  const std::vector<std::string> warnings = qualityWarnings(r, coverage, view_names_);
+  reportResult(r, coverage);
+  for (const auto& w : warnings) {
+    std::fprintf(err_, "clickgo-calibrate: warning: %s\n", w.c_str());
+  }
+  std::fflush(err_);
+  if (const int code = writeYaml(r); code != kContinue) {
+    return code;
+  }
+  if (!o_.json_file.empty() && !writeJson(summary(r, coverage, warnings))) {
+    return kCalibrateFail;
   }
   return kCalibrateOk;
 }

@@ -15,8 +15,9 @@ enum CalibrateExit : int {
 
 /// @brief Runs clickgo-calibrate with the given arguments; returns the exit code.
 ///
-/// The camera_info YAML goes to --out or `out`. The human report goes to `out` when the YAML
-/// goes to a file, to `err` otherwise; refusals always go to `err` ("clickgo-calibrate: ...").
+/// The camera_info YAML goes to --out or `out`, the --json summary to its file or (`-`) to
+/// `out`. The human report goes to `out` unless the YAML or the JSON does, then to `err`;
+/// warnings and refusals always go to `err` ("clickgo-calibrate: warning|error: ...").
 int runCalibrateCli(int argc, char** argv, std::FILE* out, std::FILE* err);
 
 }  // namespace clickgo::tools

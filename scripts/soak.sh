@@ -3,7 +3,8 @@
 # driven for hours by a scripted operator (xdotool) that turns with the arrow keys and sends
 # click-to-go goals with the keyboard floor cursor (Shift+Up, Enter). Every minute it samples
 # the memory and CPU of both programs, the video rate, the link and the robot's progress.
-# At the end the agent gets SIGTERM and must exit 0, leaving nothing in /dev/shm.
+# At the end the agent gets SIGTERM and must exit 0, and none of the /dev/shm files the two
+# programs had mapped may be left.
 #
 # Usage: scripts/soak.sh [--hours H] [--world FILE] [--out DIR] [--domain N]
 #   --hours   how long (default 3; fractions allowed, e.g. 0.1)
@@ -56,7 +57,6 @@ trap 'cleanup; exit 130' INT TERM
 trap cleanup EXIT
 sleep 1
 
-shm_before=$(ls /dev/shm | wc -l)
 robot_id="soak-$$"
 "$bin/clickgo-agent" --robot "$root/resources/robots/webot.yaml" --world "$world" \
   --domain "$domain" --robot-id "$robot_id" --log-json >"$out/agent.jsonl" 2>"$out/agent.log" &
@@ -152,6 +152,9 @@ sample
 end_s=$(date +%s)
 
 # Stop: SIGTERM to the agent first (the console stays, as an operator would), then the console.
+# Their shared-memory files (segments, port files of this private domain) must all go.
+shm_files=$(cat "/proc/$agent_pid/maps" "/proc/$console_pid/maps" 2>/dev/null |
+  grep -o '/dev/shm/[^ ]*' | sort -u)
 kill -TERM "$agent_pid" 2>/dev/null || true
 agent_rc=0; wait "$agent_pid" || agent_rc=$?
 agent_pid=""
@@ -159,7 +162,8 @@ kill -TERM "$console_pid" 2>/dev/null || true
 wait "$console_pid" 2>/dev/null || true
 console_pid=""
 sleep 1
-shm_after=$(ls /dev/shm | wc -l)
+shm_left=0
+for f in $shm_files; do [ -e "$f" ] && { echo "soak.sh: $f left behind" >&2; shm_left=$((shm_left + 1)); }; done
 
 {
   echo "soak: $(awk -v s=$((end_s - start_s)) 'BEGIN { printf "%.2f", s / 3600 }') h on $(basename "$world" .yaml), $cycle operator cycles ($not_sent floor cursors refused by the console, $recoveries back-up-and-turn recoveries)"
@@ -175,6 +179,6 @@ shm_after=$(ls /dev/shm | wc -l)
       printf "goals arrived %d, failed or cancelled %d, refused %d, distance driven %s m\n", arr, oth, ref, dist }' \
     "$out/samples.tsv"
   echo "agent exit code on SIGTERM: $agent_rc"
-  echo "/dev/shm entries: $shm_before before, $shm_after after"
+  echo "/dev/shm files of the two programs left after they exited: $shm_left of $(echo "$shm_files" | grep -c . || true)"
 } | tee "$out/summary.txt"
-[ "$agent_rc" -eq 0 ] && [ "$shm_after" -le "$shm_before" ]
+[ "$agent_rc" -eq 0 ] && [ "$shm_left" -eq 0 ]

@@ -3,10 +3,13 @@
 # (clickgo-agent on a world of resources/worlds/) and the operator console on a free DDS domain.
 # Ctrl-C, or closing the console window, stops both.
 #
-# Usage: scripts/demo.sh [--world NAME|FILE] [--domain N] [--robot FILE] [--no-build]
+# Usage: scripts/demo.sh [--world NAME|FILE] [--domain N] [--robot FILE] [--noise ideal|realistic]
+#                        [--no-build]
 #   --world   world name in resources/worlds/ (default open_space) or a world file
 #   --domain  DDS domain id (default: a random free one in 100..230)
 #   --robot   robot file (default resources/robots/webot.yaml)
+#   --noise   the simulated robot's errors: ideal (default) or realistic (calibration, joints,
+#             odometry, lidar: a real robot's; see docs/AGENT.md)
 #   --no-build  skip install and build (use what is in the build directory)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -14,17 +17,23 @@ world="open_space"
 domain=""
 robot="$root/resources/robots/webot.yaml"
 do_build=1
+noise="ideal"
 while [ $# -gt 0 ]; do
   case "$1" in
     --world) world="$2"; shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
     --robot) robot="$2"; shift 2 ;;
+    --noise) noise="$2"; shift 2 ;;
     --no-build) do_build=0; shift ;;
-    -h|--help) sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "demo.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
   esac
 done
 
+case "$noise" in
+  ideal|realistic) ;;
+  *) echo "demo.sh: --noise must be ideal or realistic, not '$noise'" >&2; exit 2 ;;
+esac
 if [ -f "$world" ]; then
   world_file="$world"
 else
@@ -92,7 +101,7 @@ trap cleanup EXIT
 
 logs="$(mktemp -d /tmp/clickgo-demo-XXXXXX)"
 "$bin/clickgo-agent" --robot "$robot" --world "$world_file" --domain "$domain" \
-  --robot-id "$robot_id" --log-json >"$logs/agent.jsonl" 2>"$logs/agent.log" &
+  --robot-id "$robot_id" --sim-noise "$noise" --log-json >"$logs/agent.jsonl" 2>"$logs/agent.log" &
 agent_pid=$!
 "$bin/clickgo-console" --domain "$domain" --robot-id "$robot_id" &
 console_pid=$!

@@ -323,15 +323,7 @@ std::vector<std::string> qualityWarnings(const CalibrationResult& r, const Cover
                    "not resized or cropped, and add more varied views");
   }
   // The lens model must be invertible over the whole image for pixel -> floor (SPEC §1).
-  core::CameraIntrinsics k;
-  k.width_px = r.width_px;
-  k.height_px = r.height_px;
-  k.fx = r.fx;
-  k.fy = r.fy;
-  k.cx = r.cx;
-  k.cy = r.cy;
-  k.distortion = r.distortion;
-  const core::CameraModel model(k);
+  const core::CameraModel model(static_cast<const core::CameraIntrinsics&>(r));
   const double w = r.width_px - 1.0;
   const double h = r.height_px - 1.0;
   const core::Pixel probes[] = {{0, 0},     {w, 0},     {0, h},     {w, h},

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "clickgo/core/camera_model.hpp"
+
 namespace clickgo::tools {
 
 /// @brief A printed checkerboard: inner corners (squares - 1 along each side) and square size.
@@ -33,15 +35,9 @@ enum class Detector { kAuto, kClassic, kSectorBased };
 std::vector<cv::Point2f> detectBoard(const cv::Mat& gray, const BoardSpec& board,
                                      Detector detector);
 
-/// @brief What calibrateCamera found.
-struct CalibrationResult {
-  int width_px = 0;
-  int height_px = 0;
-  double fx = 0.0;
-  double fy = 0.0;
-  double cx = 0.0;
-  double cy = 0.0;
-  std::array<double, 5> distortion{};             ///< k1 k2 p1 p2 k3
+/// @brief What calibrateCamera found: the intrinsics (the core's camera_info fields), their
+/// uncertainties and the fit's quality.
+struct CalibrationResult : core::CameraIntrinsics {
   std::array<double, 4> intrinsics_std{};         ///< 1-sigma of fx fy cx cy (px)
   std::array<double, 5> distortion_std{};         ///< 1-sigma of k1 k2 p1 p2 k3
   double rms_px = 0.0;                            ///< RMS reprojection error over all corners

@@ -2,7 +2,7 @@
 add_library(clickgo_core_test_support STATIC test_support.cpp)
 target_include_directories(clickgo_core_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(clickgo_core_test_support
-  PUBLIC clickgo::core ${OpenCV_LIBS} GTest::gtest
+  PUBLIC clickgo::core clickgo_test_process ${OpenCV_LIBS} GTest::gtest
   PRIVATE clickgo_warnings)
 target_compile_definitions(clickgo_core_test_support PUBLIC
   CLICKGO_ROBOTS_DIR="${CLICKGO_RESOURCE_DIR}/robots")

@@ -2,7 +2,6 @@
 
 #include <unistd.h>
 
-#include <filesystem>
 #include <fstream>
 #include <opencv2/calib3d.hpp>
 #include <sstream>
@@ -72,26 +71,6 @@ cv::Point2d cvUndistortNormalized(const core::CameraIntrinsics& k, double u, dou
       src, dst, cameraMatrix(k), distCoeffs(k), cv::noArray(), cv::noArray(),
       cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 200, 1e-12));
   return dst[0];
-}
-
-TempDir::TempDir() {
-  std::string tmpl = (std::filesystem::temp_directory_path() / "clickgo_core_XXXXXX").string();
-  if (mkdtemp(tmpl.data()) == nullptr) {
-    throw std::runtime_error("mkdtemp failed");
-  }
-  path_ = tmpl;
-}
-
-TempDir::~TempDir() {
-  std::error_code ec;
-  std::filesystem::remove_all(path_, ec);
-}
-
-std::string TempDir::write(const std::string& name, const std::string& text) const {
-  const std::string p = path_ + "/" + name;
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-  return p;
 }
 
 std::string readFile(const std::string& path) {

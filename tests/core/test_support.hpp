@@ -7,6 +7,7 @@
 
 #include "clickgo/core/camera_model.hpp"
 #include "clickgo/core/robot_config.hpp"
+#include "temp_dir.hpp"
 
 namespace clickgo::test {
 
@@ -31,20 +32,7 @@ cv::Point2d cvProjectNormalized(const core::CameraIntrinsics& k, double x, doubl
 /// OpenCV's undistortion with tight criteria (COUNT+EPS, 200, 1e-12), normalized result.
 cv::Point2d cvUndistortNormalized(const core::CameraIntrinsics& k, double u, double v);
 
-/// A scratch directory removed at destruction.
-class TempDir {
- public:
-  TempDir();
-  ~TempDir();
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::string& path() const { return path_; }
-  /// Writes `text` to path()/name and returns the full path.
-  std::string write(const std::string& name, const std::string& text) const;
-
- private:
-  std::string path_;
-};
+using test_support::TempDir;
 
 /// Reads a whole file.
 std::string readFile(const std::string& path);

@@ -9,7 +9,7 @@ if(TARGET clickgo-calibrate)
     test_calibrate_cli.cpp
     test_calibration_checks.cpp)
   target_include_directories(test_calibrate PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(test_calibrate PRIVATE clickgo_calibrate_lib clickgo::core ${OpenCV_LIBS}
+  target_link_libraries(test_calibrate PRIVATE clickgo_calibrate_lib clickgo::core clickgo_test_process ${OpenCV_LIBS}
     nlohmann_json::nlohmann_json GTest::gtest_main clickgo_warnings)
   target_compile_definitions(test_calibrate PRIVATE
     CLICKGO_ROBOTS_DIR="${CLICKGO_RESOURCE_DIR}/robots"

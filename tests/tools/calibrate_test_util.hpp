@@ -6,22 +6,11 @@
 #include <vector>
 
 #include "board_render.hpp"
+#include "temp_dir.hpp"
 
 namespace clickgo::test {
 
-/// A scratch directory removed at destruction.
-class TempDir {
- public:
-  TempDir();
-  ~TempDir();
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::string& path() const { return path_; }
-  std::string file(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
-};
+using test_support::TempDir;
 
 std::string readFile(const std::string& path);
 

@@ -46,6 +46,9 @@ void wire(ConsoleViewModel& vm, DdsBridge* bridge) {
 }  // namespace
 
 int runConsole(int argc, char** argv) {
+  // Before any DDS participant exists: a signal during start-up must not kill the process
+  // with its shared-memory files still there (the flag is acted on once the loop runs).
+  transport::installShutdownHandlers();
   QApplication app(argc, argv);  // removes Qt's own arguments (-platform, ...)
   QApplication::setOrganizationName("ClickGo");
   QApplication::setApplicationName("clickgo-console");
@@ -120,9 +123,8 @@ int runConsole(int argc, char** argv) {
   if (quit_after_s > 0.0) {
     QTimer::singleShot(static_cast<int>(quit_after_s * 1000.0), &app, &QApplication::quit);
   }
-  // SIGINT/SIGTERM (a session ending, a supervisor, scripts/demo.sh): leave the event loop and
+  // SIGINT/SIGTERM (handlers installed first thing in runConsole): leave the event loop and
   // tear DDS down like a closed window does, so that no shared-memory file outlives us.
-  transport::installShutdownHandlers();
   QTimer shutdown_poll;
   QObject::connect(&shutdown_poll, &QTimer::timeout, &app, [] {
     if (transport::shutdownRequested()) {

@@ -213,5 +213,23 @@ TEST(Shutdown, SignalsAndRequestsSetTheFlag) {
   }
 }
 
+TEST(Shutdown, ASecondSignalEndsTheProcess) {
+  for (const int sig : {SIGINT, SIGTERM}) {
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      installShutdownHandlers();
+      std::raise(sig);  // handled: the flag
+      const bool ok = shutdownRequested();
+      std::raise(sig);  // the default action: the process ends here
+      ::_exit(ok ? 3 : 1);
+    }
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFSIGNALED(status)) << "a second signal " << sig << " was swallowed";
+    EXPECT_EQ(WTERMSIG(status), sig);
+  }
+}
+
 }  // namespace
 }  // namespace clickgo::transport

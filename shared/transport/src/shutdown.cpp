@@ -19,6 +19,13 @@ static_assert(std::atomic<bool>::is_always_lock_free, "the signal flag must be l
 
 extern "C" void clickgoOnSignal(int /*signal*/) {
   g_shutdown.store(true);
+  // A second Ctrl-C (or SIGTERM) ends a teardown that hangs: back to the default action.
+  // sigaction() is async-signal-safe.
+  struct sigaction dfl {};
+  dfl.sa_handler = SIG_DFL;
+  sigemptyset(&dfl.sa_mask);
+  sigaction(SIGINT, &dfl, nullptr);
+  sigaction(SIGTERM, &dfl, nullptr);
 }
 
 }  // namespace

@@ -4,7 +4,8 @@
 
 namespace clickgo::transport {
 
-/// Installs SIGINT and SIGTERM handlers (idempotent).
+/// Installs SIGINT and SIGTERM handlers (idempotent). The first signal sets the flag and puts
+/// the default actions back, so a second one ends a process whose teardown hangs.
 void installShutdownHandlers();
 /// True once SIGINT or SIGTERM arrived (or requestShutdown() was called).
 bool shutdownRequested();

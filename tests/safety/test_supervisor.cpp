@@ -314,5 +314,23 @@ TEST_F(SupervisorTest, AFlickeringStopCauseIsRaisedOnceUntilClearForASecond) {
   EXPECT_EQ(stops, 2) << "a new stop after a clear second must be raised again";
 }
 
+TEST_F(SupervisorTest, EveryOperatorStopIsRaisedEvenWithinASecond) {
+  run(0.2);
+  sup_.takeEvents();
+  int stops = 0;
+  for (int i = 0; i < 3; ++i) {  // drive, Stop, drive, Stop, ... 0.2 s apart
+    joystick(0.3, 0.0);
+    run(0.05);
+    EXPECT_EQ(sup_.update(0.0, 0.0, false).stop_cause, "");
+    sup_.operatorStop();
+    EXPECT_EQ(sup_.update(0.0, 0.0, false).stop_cause, "operator");
+    for (const auto& e : sup_.takeEvents()) {
+      stops += e.kind == SafetyEvent::Kind::stop && e.value == "operator" ? 1 : 0;
+    }
+    run(0.15);
+  }
+  EXPECT_EQ(stops, 3);
+}
+
 }  // namespace
 }  // namespace clickgo::safety

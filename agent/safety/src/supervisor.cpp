@@ -113,17 +113,17 @@ void Supervisor::operatorStop() {
 }
 
 void Supervisor::setCause(const std::string& cause) {
-  const double now = clock_.now_s();
-  if (cause != cause_ && !cause.empty()) {
-    const bool flicker =
-        cause == last_event_cause_ && clear_since_s_ && now - *clear_since_s_ < kStopEventRearm_s;
-    if (!flicker) {
-      events_.push_back({SafetyEvent::Kind::stop, cause});
-      last_event_cause_ = cause;
-    }
+  if (cause == cause_) {
+    return;
   }
-  if (cause.empty() && !cause_.empty()) {
-    clear_since_s_ = now;
+  const double now = clock_.now_s();
+  if (cause_ == "obstacle") {
+    obstacle_cleared_s_ = now;
+  }
+  const bool flicker =
+      cause == "obstacle" && obstacle_cleared_s_ && now - *obstacle_cleared_s_ < kStopEventRearm_s;
+  if (!cause.empty() && !flicker) {
+    events_.push_back({SafetyEvent::Kind::stop, cause});
   }
   cause_ = cause;
 }

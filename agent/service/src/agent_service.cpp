@@ -494,6 +494,9 @@ struct AgentService::Impl {
     simulator.commandVelocity(out.v_mps, out.w_radps);
     commanded_v = out.v_mps;
     commanded_w = out.w_radps;
+    if (out.stop_cause != stop_cause) {
+      status_dirty = true;  // "stopped: CAUSE" reaches the console at once, logged or not
+    }
     stop_cause = out.stop_cause;
     if (waiting_first_motion && (std::abs(out.v_mps) > 1e-6 || std::abs(out.w_radps) > 1e-6)) {
       first_motion_after_goal_s = steady.now_s();

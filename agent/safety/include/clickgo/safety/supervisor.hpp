@@ -103,10 +103,11 @@ class Supervisor {
   /// @brief One control cycle with the navigation command; goal_active when a click goal
   /// is navigating or aligning. Never throws.
   SafetyOutput update(double nav_v_mps, double nav_w_radps, bool goal_active);
-  /// @brief Link and stop events since the last call. A stop event is raised when the cause
-  /// changes; a cause that flickers (the governor letting a creeping turn through between
-  /// stops, for example) is raised again only after it has been clear for
-  /// kStopEventRearm_s, so the log says what happened, not every control cycle.
+  /// @brief Link and stop events since the last call. A stop event is raised whenever the
+  /// cause changes, except that an `obstacle` stop that flickers (the governor letting a
+  /// creeping turn through between stops) is raised again only after `obstacle` has been
+  /// clear for kStopEventRearm_s, so the log says what happened, not every control cycle.
+  /// Every other cause (operator, watchdog, link_lost, lidar_stale) is always raised.
   std::vector<SafetyEvent> takeEvents();
   static constexpr double kStopEventRearm_s = 1.0;
 
@@ -139,8 +140,7 @@ class Supervisor {
   LinkState last_link_ = LinkState::never;
   ControlMode mode_ = ControlMode::click;
   std::string cause_;
-  std::string last_event_cause_;         ///< the cause of the last stop event raised
-  std::optional<double> clear_since_s_;  ///< when cause_ last became empty
+  std::optional<double> obstacle_cleared_s_;  ///< when an obstacle stop last ended
   std::vector<SafetyEvent> events_;
 };
 

@@ -122,14 +122,12 @@ std::string selfDir() {
 
 std::optional<clickgo::core::Pixel> pixelOf(const clickgo::transport::RobotDescription& d,
                                             const clickgo::transport::VideoFrame& f,
-                                            const Eigen::Vector2d& world_point,
-                                            const clickgo::core::Pose2D& world_start = {}) {
+                                            const Eigen::Vector2d& world_point) {
   const auto rig = d.robot.rig();
   const clickgo::core::Projector proj(rig.camera(), rig.baseToOptical(f.joints_deg),
                                       d.robot.max_range_m);
-  const clickgo::core::Pose2D base_in_world = clickgo::core::compose(world_start, f.odom_pose);
   const auto hit = proj.floorToPixel(
-      clickgo::core::transformPoint(clickgo::core::inverse(base_in_world), world_point));
+      clickgo::core::transformPoint(clickgo::core::inverse(f.odom_pose), world_point));
   if (!hit.ok()) {
     return std::nullopt;
   }
@@ -324,11 +322,17 @@ void phaseAccuracy(const std::string& robot, const std::string& world_file, int 
       throw std::runtime_error(world_file + ": the goal is not in the first frame");
     }
     const std::optional<clickgo::core::Pixel> px = true_px;
-    // The operator's hand: SPEC §2's click noise (sigma 1.5 px) when realistic; a whole pixel.
-    std::mt19937_64 rng(static_cast<std::uint64_t>(i + 1));
-    std::normal_distribution<double> hand(0.0, noise == "realistic" ? 1.5 : 0.0);
-    const double u_px = std::round(px->u + hand(rng));
-    const double v_px = std::round(px->v + hand(rng));
+    // The operator's hand: SPEC §2's click noise (sigma 1.5 px) when realistic, from its own
+    // stream (the simulator draws its calibration errors from the seed itself); a whole pixel.
+    double du_px = 0.0, dv_px = 0.0;
+    if (noise == "realistic") {
+      std::mt19937_64 rng(o.sim_seed ^ 0xc2b2ae3d27d4eb4full);
+      std::normal_distribution<double> hand(0.0, 1.5);
+      du_px = hand(rng);
+      dv_px = hand(rng);
+    }
+    const double u_px = std::round(px->u + du_px);
+    const double v_px = std::round(px->v + dv_px);
     const std::uint64_t goal = 5000 + static_cast<std::uint64_t>(i);
     const double sim0 = agent.snapshot().sim_time_s;
     const double dyaw_goal = cc::wrapAngle(world.goal.yaw_rad - world.start.yaw_rad);

@@ -39,10 +39,13 @@ done
 mkdir -p "$out"
 seconds=$(awk -v h="$hours" 'BEGIN { printf "%d", h * 3600 }')
 
-display=":$((150 + RANDOM % 50))"
-Xvfb "$display" -screen 0 1400x900x24 -nolisten tcp >"$out/xvfb.log" 2>&1 &
+# Xvfb picks a free display itself and writes its number on fd 3.
+Xvfb -displayfd 3 -screen 0 1400x900x24 -nolisten tcp 3>"$out/display" >"$out/xvfb.log" 2>&1 &
 xvfb_pid=$!
-export DISPLAY="$display"
+for _ in $(seq 1 100); do [ -s "$out/display" ] && break; sleep 0.1; done
+kill -0 "$xvfb_pid" 2>/dev/null && [ -s "$out/display" ] ||
+  { echo "soak.sh: Xvfb did not start (see $out/xvfb.log)" >&2; exit 1; }
+export DISPLAY=":$(head -1 "$out/display")"
 unset XAUTHORITY
 agent_pid=""; console_pid=""
 cleanup() {
@@ -55,7 +58,6 @@ cleanup() {
 }
 trap 'cleanup; exit 130' INT TERM
 trap cleanup EXIT
-sleep 1
 
 robot_id="soak-$$"
 "$bin/clickgo-agent" --robot "$root/resources/robots/webot.yaml" --world "$world" \
@@ -64,7 +66,10 @@ agent_pid=$!
 "$bin/clickgo-console" --domain "$domain" --robot-id "$robot_id" \
   --latency-log "$out/latency.log" >"$out/console.log" 2>&1 &
 console_pid=$!
-wid=$(timeout 30 xdotool search --sync --onlyvisible --name '^ClickGo' | head -1)
+# Our console's window, by its pid: never another program's on another display.
+wid=$(timeout 30 xdotool search --sync --onlyvisible --all --pid "$console_pid" --name '^ClickGo' |
+  head -1 || true)
+[ -n "$wid" ] || { echo "soak.sh: the console window did not appear (see $out/console.log)" >&2; exit 1; }
 xdotool windowmove "$wid" 0 0 windowsize "$wid" 1400 900
 sleep 5
 
@@ -88,9 +93,10 @@ sample() {
   local dt=$((now - last_sample_s)); [ "$dt" -gt 0 ] || return 0
   local a_cpu c_cpu f
   a_cpu=$(cpu_s "$agent_pid"); c_cpu=$(cpu_s "$console_pid"); f=$(frames)
-  local link; link=$(grep '"event":"link"' "$out/agent.jsonl" | tail -1 | sed 's/.*"state":"\([a-z]*\)".*/\1/')
+  local link; link=$( (grep '"event":"link"' "$out/agent.jsonl" || true) | tail -1 |
+    sed 's/.*"state":"\([a-z]*\)".*/\1/')
   local dist
-  dist=$(grep '"event":"sim_truth"' "$out/agent.jsonl" | awk -F'[:,}]' '
+  dist=$( (grep '"event":"sim_truth"' "$out/agent.jsonl" || true) | awk -F'[:,}]' '
     { x = $6; y = $8; if (n++) d += sqrt((x - px) ^ 2 + (y - py) ^ 2); px = x; py = y }
     END { printf "%.1f", d }')
   printf '%s\t%.1f\t%.1f\t%.1f\t%.1f\t%.1f\t%.1f\t%s\t%s\t%s\t%s\t%s\n' "$(date +%T)" \
@@ -101,7 +107,7 @@ sample() {
     "$(awk -v a="$c_cpu" -v b="$last_console_cpu" -v t="$dt" 'BEGIN { print 100 * (a - b) / t }')" \
     "$(awk -v a="$f" -v b="$last_frames" -v t="$dt" 'BEGIN { print (a - b) / t }')" \
     "${link:-none}" "$(count '"state":"arrived"')" \
-    "$(grep '"event":"nav_state"' "$out/agent.jsonl" | grep -c '"state":"\(failed\|cancelled\)"' || true)" \
+    "$( (grep '"event":"nav_state"' "$out/agent.jsonl" || true) | grep -c '"state":"\(failed\|cancelled\)"' || true)" \
     "$dist" "$(count goal_refused)" >>"$out/samples.tsv"
   last_sample_s=$now; last_agent_cpu=$a_cpu; last_console_cpu=$c_cpu; last_frames=$f
 }
@@ -138,7 +144,8 @@ while [ $(($(date +%s) - start_s)) -lt "$seconds" ]; do
     9) sleep 2; xdotool keydown Down; sleep 0.6; xdotool keyup Down ;;   # take over
     *) for i in $(seq 1 60); do
          sleep 0.5
-         news=$(grep '"event":"\(nav_state\|goal_refused\)"' "$out/agent.jsonl" | tail -n +$((before + 1)))
+         news=$( (grep '"event":"\(nav_state\|goal_refused\)"' "$out/agent.jsonl" || true) |
+           tail -n +$((before + 1)))
          grep -q '"state":"\(arrived\|failed\|cancelled\|idle\)"\|goal_refused' <<<"$news" && break
          # The console refused the cursor (a wall, too far): nothing reached the agent.
          [ "$i" -ge 6 ] && [ -z "$news" ] && { not_sent=$((not_sent + 1)); stuck=$((stuck + 1)); break; }
@@ -153,13 +160,13 @@ end_s=$(date +%s)
 
 # Stop: SIGTERM to the agent first (the console stays, as an operator would), then the console.
 # Their shared-memory files (segments, port files of this private domain) must all go.
-shm_files=$(cat "/proc/$agent_pid/maps" "/proc/$console_pid/maps" 2>/dev/null |
-  grep -o '/dev/shm/[^ ]*' | sort -u)
+shm_files=$( (cat "/proc/$agent_pid/maps" "/proc/$console_pid/maps" 2>/dev/null || true) |
+  (grep -o '/dev/shm/[^ ]*' || true) | sort -u)
 kill -TERM "$agent_pid" 2>/dev/null || true
 agent_rc=0; wait "$agent_pid" || agent_rc=$?
 agent_pid=""
 kill -TERM "$console_pid" 2>/dev/null || true
-wait "$console_pid" 2>/dev/null || true
+console_rc=0; wait "$console_pid" || console_rc=$?
 console_pid=""
 sleep 1
 shm_left=0
@@ -172,13 +179,14 @@ for f in $shm_files; do [ -e "$f" ] && { echo "soak.sh: $f left behind" >&2; shm
       acpu += $4; ccpu += $6; fps += $7; if ($7 < fmin || n == 1) fmin = $7
       if ($8 != "up") lost++; arr = $9; oth = $10; dist = $11; ref = $12 }
     END {
+      if (n == 0) { print "no sample was taken (the run was shorter than a minute)"; exit }
       printf "agent RSS %.1f -> %.1f MiB (max %.1f), CPU %.1f %% mean\n", a0, a, amax, acpu / n
       printf "console RSS %.1f -> %.1f MiB (max %.1f), CPU %.1f %% mean\n", c0, c, cmax, ccpu / n
       printf "video %.1f fps mean, %.1f fps lowest minute\n", fps / n, fmin
       printf "link not up in %d of %d samples\n", lost, n
       printf "goals arrived %d, failed or cancelled %d, refused %d, distance driven %s m\n", arr, oth, ref, dist }' \
     "$out/samples.tsv"
-  echo "agent exit code on SIGTERM: $agent_rc"
+  echo "agent exit code on SIGTERM: $agent_rc, console: $console_rc"
   echo "/dev/shm files of the two programs left after they exited: $shm_left of $(echo "$shm_files" | grep -c . || true)"
 } | tee "$out/summary.txt"
-[ "$agent_rc" -eq 0 ] && [ "$shm_left" -eq 0 ]
+[ "$agent_rc" -eq 0 ] && [ "$console_rc" -eq 0 ] && [ "$shm_left" -eq 0 ]

@@ -133,6 +133,20 @@ TEST_F(CalibrateCli, ALargeReprojectionErrorIsRefused) {
   EXPECT_FALSE(std::filesystem::exists(dir_.file("camera.yaml")));
 }
 
+TEST_F(CalibrateCli, AFileThatCannotBeWrittenLeavesTheOldOneAndNoTemporary) {
+  const auto views = goodViews(10);
+  // A good run replaces the old file and leaves nothing beside it.
+  const std::string target = dir_.write("camera.yaml", "old calibration\n");
+  ASSERT_EQ(runCalibrate(dir_, kBoardArgs + out("camera.yaml"), views).code, 0);
+  EXPECT_NE(readFile(target).find("camera_matrix"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(target + ".clickgo-calibrate.tmp"));
+  // --out in a directory that does not exist: exit 1, said, nothing created.
+  const RunResult r = runCalibrate(dir_, kBoardArgs + out("nowhere/camera.yaml"), views);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(contains(r.err, "cannot write --out")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_.file("nowhere")));
+}
+
 TEST_F(CalibrateCli, BadUsageNamesTheOption) {
   const std::string one = goodViews(1)[0];
   using Args = std::vector<std::string>;

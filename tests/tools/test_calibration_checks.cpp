@@ -168,6 +168,10 @@ TEST(CalibrationChecks, TheYamlReadsBackExactlyWithTheCoreLoader) {
     }
     const std::string text = readFile(path);
     EXPECT_EQ(text.rfind("# first line\n# second line\nimage_width: 640\n", 0), 0u) << text;
+    // YAML 1.1 (PyYAML, ROS's Python tools) needs a dot in the mantissa to read a float.
+    EXPECT_NE(text.find("7.1e-05"), std::string::npos) << text;
+    EXPECT_NE(text.find("1.0e-12"), std::string::npos) << text;
+    EXPECT_EQ(text.find(" 1e-12"), std::string::npos) << text;
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -409,16 +410,20 @@ int Cli::writeYaml(const CalibrationResult& r) {
     std::fflush(out_);
     return kContinue;
   }
-  std::ofstream f(o_.out_file);
+  // Written beside the target and renamed over it only once it reads back: a robot's previous
+  // calibration is never replaced by a bad or half-written file.
+  const std::string tmp = o_.out_file + ".clickgo-calibrate.tmp";
+  std::ofstream f(tmp);
   f << yaml;
   f.close();
   if (!f) {
+    std::remove(tmp.c_str());
     std::fprintf(err_, "clickgo-calibrate: error: cannot write --out %s\n", o_.out_file.c_str());
     return kCalibrateFail;
   }
   // Read it back with the loader every ClickGo program uses.
   try {
-    const core::CameraIntrinsics k = core::loadCameraInfo(o_.out_file);
+    const core::CameraIntrinsics k = core::loadCameraInfo(tmp);
     const auto& d = r.distortion;
     const auto& kd = k.distortion;
     const double got[] = {k.fx, k.fy, k.cx, k.cy, kd[0], kd[1], kd[2], kd[3], kd[4]};
@@ -432,8 +437,14 @@ int Cli::writeYaml(const CalibrationResult& r) {
       throw std::runtime_error("the values read back differ from the result");
     }
   } catch (const std::exception& e) {
+    std::remove(tmp.c_str());
     std::fprintf(err_, "clickgo-calibrate: error: %s does not read back: %s\n", o_.out_file.c_str(),
                  e.what());
+    return kCalibrateFail;
+  }
+  if (std::rename(tmp.c_str(), o_.out_file.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    std::fprintf(err_, "clickgo-calibrate: error: cannot write --out %s\n", o_.out_file.c_str());
     return kCalibrateFail;
   }
   report("Wrote " + o_.out_file +

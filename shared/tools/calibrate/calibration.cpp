@@ -33,11 +33,16 @@ std::string fmt(const char* format, double v) {
   return buf;
 }
 
-/// A YAML number that reads back as the same double and looks like ROS writes it.
+/// A YAML number as ROS writes it (10 significant digits, far finer than any calibration),
+/// always with a dot in the mantissa: YAML 1.1 readers (PyYAML, used by ROS's Python tools)
+/// take "1e-05" for a string, "1.0e-05" for a float.
 std::string yamlNumber(double v) {
   std::string s = fmt("%.10g", v);
-  if (s.find_first_of(".eEn") == std::string::npos) {
-    s += ".0";
+  const auto e = s.find_first_of("eE");
+  const std::string mantissa = s.substr(0, e);
+  if (mantissa.find('.') == std::string::npos &&
+      mantissa.find_first_of("ni") == std::string::npos) {
+    s.insert(e == std::string::npos ? s.size() : e, ".0");
   }
   return s;
 }

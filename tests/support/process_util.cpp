@@ -10,6 +10,8 @@
 #include <fstream>
 #include <thread>
 
+extern char** environ;
+
 namespace clickgo::test_support {
 
 double steadyNow() {
@@ -22,11 +24,36 @@ Child spawn(const std::vector<std::string>& argv, const SpawnOptions& options) {
     args.push_back(const_cast<char*>(a.c_str()));
   }
   args.push_back(nullptr);
+  // The environment is built before fork(): a test process has DDS threads, and after fork()
+  // the child may only call async-signal-safe functions (setenv/malloc could deadlock).
+  std::vector<std::pair<std::string, std::string>> overrides = options.env;
+  overrides.emplace_back("SKIP_DEFAULT_XML", "1");
+  std::vector<std::string> env_text;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string entry = *e;
+    const std::string name = entry.substr(0, entry.find('='));
+    bool replaced = false;
+    for (const auto& o : overrides) {
+      replaced = replaced || o.first == name;
+    }
+    if (!replaced) {
+      env_text.push_back(entry);
+    }
+  }
+  for (const auto& [name, value] : overrides) {
+    env_text.push_back(name + "=" + value);
+  }
+  std::vector<char*> envp;
+  for (auto& e : env_text) {
+    envp.push_back(e.data());
+  }
+  envp.push_back(nullptr);
+  const bool redirect = !options.stdout_file.empty() || options.quiet;
+  const std::string out = options.stdout_file.empty() ? "/dev/null" : options.stdout_file;
   Child c;
   c.pid = fork();
   if (c.pid == 0) {
-    if (!options.stdout_file.empty() || options.quiet) {
-      const std::string out = options.stdout_file.empty() ? "/dev/null" : options.stdout_file;
+    if (redirect) {
       const int fd = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       if (fd >= 0) {
         dup2(fd, STDOUT_FILENO);
@@ -36,11 +63,7 @@ Child spawn(const std::vector<std::string>& argv, const SpawnOptions& options) {
         close(fd);
       }
     }
-    setenv("SKIP_DEFAULT_XML", "1", 1);
-    for (const auto& [name, value] : options.env) {
-      setenv(name.c_str(), value.c_str(), 1);
-    }
-    execv(args[0], args.data());
+    execve(args[0], args.data(), envp.data());
     _exit(127);
   }
   return c;
@@ -54,6 +77,9 @@ Child::~Child() {
 }
 
 int Child::waitExit(double timeout_s) {
+  if (pid <= 0) {
+    return -1;  // never waitpid(-1): that would reap some other child
+  }
   const double start = steadyNow();
   while (steadyNow() - start < timeout_s) {
     int status = 0;

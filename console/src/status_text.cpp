@@ -55,7 +55,8 @@ QString breakableText(const QString& text) {
         out += c;
         ++since_break;
         const bool chance = c == '/' || c == '_' || c == '.' || c == ':' || c == '=';
-        if (i + 1 < word.size() && (chance || since_break >= kPiece)) {
+        // Never between the two halves of a surrogate pair (an emoji, a rare CJK character).
+        if (i + 1 < word.size() && !c.isHighSurrogate() && (chance || since_break >= kPiece)) {
           out += zwsp;
           since_break = 0;
         }

@@ -58,4 +58,15 @@ TEST(StatusText, LongTokensGetBreakChancesOrdinaryWordsDoNot) {
   // A long run without any punctuation is cut every 14 characters.
   const QString run(40, QChar('x'));
   EXPECT_EQ(breakableText(run).count(zwsp), 2);
+  // Characters outside the BMP (two UTF-16 units each) are never split in half.
+  const QString emoji = QString::fromUtf8("\xF0\x9F\xA4\x96");  // U+1F916, a robot face
+  const QString wide = "a" + emoji.repeated(20);  // odd offset: a plain cut would split one
+  const QString cut = breakableText(wide);
+  for (int i = 0; i < cut.size(); ++i) {
+    if (cut.at(i) == zwsp) {
+      ASSERT_GT(i, 0);
+      EXPECT_FALSE(cut.at(i - 1).isHighSurrogate()) << "a break inside a surrogate pair at " << i;
+    }
+  }
+  EXPECT_EQ(QString(cut).remove(zwsp), wide);
 }

@@ -211,8 +211,8 @@ QRectF VideoView::noticeRect() const {
   f.setBold(true);
   const QFontMetricsF fm(f);
   const double max_w = std::max(60.0, width() - 20.0);
-  const QRectF text =
-      fm.boundingRect(QRectF(0, 0, max_w - 30.0, 10000.0), Qt::TextWordWrap, model_->lastNotice());
+  const QRectF text = fm.boundingRect(QRectF(0, 0, max_w - 30.0, 10000.0), Qt::TextWordWrap,
+                                      breakableText(model_->lastNotice()));
   QRectF r(0, 0, std::min(max_w, text.width() + 30.0), text.height() + 0.8 * fm.height());
   r.moveLeft(0.5 * (width() - r.width()));
   r.moveBottom(height() - 0.9 * fm.height());
@@ -334,7 +334,7 @@ void VideoView::paintEvent(QPaintEvent*) {
     p.setBrush(QColor(0, 0, 0, 210));
     p.drawRoundedRect(r, 8, 8);
     p.setPen(Qt::white);
-    p.drawText(r, Qt::AlignCenter | Qt::TextWordWrap, model_->lastNotice());
+    p.drawText(r, Qt::AlignCenter | Qt::TextWordWrap, breakableText(model_->lastNotice()));
   }
 }
 

@@ -2,6 +2,7 @@
 // Shared helpers of the core tests: test cameras, OpenCV conversions, temp files.
 
 #include <opencv2/core.hpp>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,11 @@ struct TestCamera {
   std::string name;
   core::CameraIntrinsics k;
 };
+/// GoogleTest prints a parameter with this (else its raw bytes, heap addresses included, end
+/// up in every ctest test name).
+inline void PrintTo(const TestCamera& c, std::ostream* os) {
+  *os << c.name;
+}
 
 /// Several cameras: the presets' calibrations plus synthetic k1 = +0.4 and -0.4 ones.
 std::vector<TestCamera> testCameras();

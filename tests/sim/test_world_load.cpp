@@ -92,6 +92,10 @@ struct Broken {
   const char* to;
   const char* key;
 };
+/// The ctest name says which break it is (not the struct's raw bytes).
+void PrintTo(const Broken& b, std::ostream* os) {
+  *os << b.key << ": " << b.what;
+}
 
 class WorldLoadBroken : public ::testing::TestWithParam<Broken> {};
 

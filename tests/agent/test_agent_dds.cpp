@@ -9,6 +9,8 @@
 #include <thread>
 
 #include "agent_test_util.hpp"
+#include "clickgo/core/projection.hpp"
+#include "clickgo/core/robot_config.hpp"
 #include "clickgo/service/agent_service.hpp"
 #include "clickgo/service/console_client.hpp"
 
@@ -355,6 +357,34 @@ TEST(AgentRealtime, TheRealtimeFactorScalesSimulatedTime) {
   agent.stop();
   EXPECT_GT(rate, 2.0);  // generous: a loaded machine may fall behind a little
   EXPECT_LT(rate, 3.2);
+}
+
+// --sim-noise realistic: the simulated robot's true camera differs from its robot file's
+// calibration (SPEC §2), so a floor point appears elsewhere than the nominal model says;
+// ideal: exactly where it says.
+TEST(AgentSimNoise, RealisticMovesTheTrueCameraAwayFromTheCalibration) {
+  double shift_px[2] = {0.0, 0.0};
+  int i = 0;
+  for (const char* noise : {"ideal", "realistic"}) {
+    AgentOptions o = test::agentOptions();
+    o.sim_noise = noise;
+    o.sim_seed = 3;
+    std::stringstream log;
+    AgentService agent(o, log);
+    const core::RobotConfig robot = core::loadRobotConfig(o.robot_file);
+    const core::CameraRig rig = robot.rig();
+    const core::Projector nominal(rig.camera(), rig.baseToOptical(robot.joints_deg),
+                                  robot.max_range_m);
+    const Eigen::Vector2d point(2.5, 0.4);  // open_space starts at the origin, facing +x
+    const core::PixelHit hit = nominal.floorToPixel(point);
+    ASSERT_TRUE(hit.ok());
+    core::Pixel truth;
+    ASSERT_TRUE(agent.truePixelOf(point, &truth));
+    shift_px[i++] = std::hypot(truth.u - hit.pixel.u, truth.v - hit.pixel.v);
+  }
+  RecordProperty("realistic_shift_px", std::to_string(shift_px[1]));
+  EXPECT_LT(shift_px[0], 0.05) << "ideal: the true camera is the calibrated one";
+  EXPECT_GT(shift_px[1], 0.5) << "realistic: calibration and joint errors move the point";
 }
 
 }  // namespace

@@ -23,6 +23,11 @@ using clickgo::console::test::Rig;
 
 namespace {
 
+void sendKey(QWidget* to, QEvent::Type type, int k, Qt::KeyboardModifiers m, bool repeat = false) {
+  QKeyEvent ev(type, k, m, QString(), repeat);
+  QApplication::sendEvent(to, &ev);
+}
+
 void sendMouse(QWidget* w, QEvent::Type type, const QPoint& pos) {
   const Qt::MouseButton b = type == QEvent::MouseMove ? Qt::NoButton : Qt::LeftButton;
   const Qt::MouseButtons held = type == QEvent::MouseButtonPress ? Qt::LeftButton : Qt::NoButton;
@@ -31,8 +36,7 @@ void sendMouse(QWidget* w, QEvent::Type type, const QPoint& pos) {
 }
 
 void sendKey(QWidget* w, QEvent::Type type, int key, bool auto_repeat = false) {
-  QKeyEvent ev(type, key, Qt::NoModifier, QString(), auto_repeat);
-  QApplication::sendEvent(w, &ev);
+  sendKey(w, type, key, Qt::NoModifier, auto_repeat);
 }
 
 /// Counts the pixels of exactly this colour (overlay line cores are drawn unblended).
@@ -316,8 +320,7 @@ TEST(MainWindow, ShiftArrowsMoveTheFloorCursorAndEnterSendsTheGoal) {
   QSignalSpy vel(&r.vm, &ConsoleViewModel::velocityCommand);
   QWidget* target = w.videoView();
   auto key = [&](QEvent::Type type, int k, Qt::KeyboardModifiers m, bool repeat = false) {
-    QKeyEvent ev(type, k, m, QString(), repeat);
-    QApplication::sendEvent(target, &ev);
+    sendKey(target, type, k, m, repeat);
   };
   key(QEvent::KeyPress, Qt::Key_Up, Qt::ShiftModifier);  // shows the cursor 1.5 m ahead
   key(QEvent::KeyRelease, Qt::Key_Up, Qt::ShiftModifier);
@@ -412,8 +415,7 @@ TEST(MainWindow, ShiftPageUpDownTurnTheFloorCursorAndEnterSendsThatHeading) {
   QSignalSpy ctl(&r.vm, &ConsoleViewModel::controlCommand);
   VideoView* view = w.videoView();
   auto key = [&](QEvent::Type type, int k, Qt::KeyboardModifiers m, bool repeat = false) {
-    QKeyEvent ev(type, k, m, QString(), repeat);
-    QApplication::sendEvent(view, &ev);
+    sendKey(view, type, k, m, repeat);
   };
   auto press = [&](int k, Qt::KeyboardModifiers m) {
     key(QEvent::KeyPress, k, m);

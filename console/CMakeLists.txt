@@ -4,7 +4,6 @@ find_package(Qt5Gamepad 5.15 QUIET)
 
 set(CLICKGO_CONSOLE_HEADERS
   include/clickgo/console/frame_geometry.hpp
-  include/clickgo/console/clock_sync.hpp
   include/clickgo/console/drive_input.hpp
   include/clickgo/console/shown_frame.hpp
   include/clickgo/console/view_model.hpp
@@ -14,13 +13,14 @@ set(CLICKGO_CONSOLE_HEADERS
   include/clickgo/console/gamepad_input.hpp
   include/clickgo/console/main_window.hpp
   include/clickgo/console/console_app.hpp
-  include/clickgo/console/status_text.hpp)
+  include/clickgo/console/status_text.hpp
+  include/clickgo/console/robot_trust.hpp)
 
 add_library(clickgo_console_lib STATIC
   ${CLICKGO_CONSOLE_HEADERS}
   src/frame_geometry.cpp
-  src/clock_sync.cpp
   src/status_text.cpp
+  src/robot_trust.cpp
   src/drive_input.cpp
   src/view_model.cpp
   src/view_model_overlays.cpp

@@ -6,7 +6,10 @@
 #include <QIcon>
 #include <QTextStream>
 #include <QTimer>
+#include <unistd.h>
+
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 
 #include "clickgo/console/dds_bridge.hpp"
@@ -36,11 +39,27 @@ void wire(ConsoleViewModel& vm, DdsBridge* bridge) {
   QObject::connect(bridge, &DdsBridge::navStatus, &vm, &ConsoleViewModel::onNavStatus);
   QObject::connect(bridge, &DdsBridge::path, &vm, &ConsoleViewModel::onPath);
   QObject::connect(bridge, &DdsBridge::heartbeat, &vm, &ConsoleViewModel::onHeartbeat);
+  QObject::connect(bridge, &DdsBridge::ownParticipant, &vm, &ConsoleViewModel::setOwnParticipant);
+  QObject::connect(bridge, &DdsBridge::ignoredSamples, &vm, &ConsoleViewModel::onIgnoredSamples);
   QObject::connect(bridge, &DdsBridge::error, &vm, &ConsoleViewModel::showNotice);
   QObject::connect(&vm, &ConsoleViewModel::goalCommand, bridge, &DdsBridge::sendGoal);
   QObject::connect(&vm, &ConsoleViewModel::velocityCommand, bridge, &DdsBridge::sendVelocity);
   QObject::connect(&vm, &ConsoleViewModel::controlCommand, bridge, &DdsBridge::sendControl);
   QObject::connect(&vm, &ConsoleViewModel::connectRobot, bridge, &DdsBridge::connectRobot);
+}
+
+/// $USER@hostname (the name the agent shows for the console in control).
+std::string defaultConsoleName() {
+  const char* user = std::getenv("USER");
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) != 0) {
+    host[0] = '\0';
+  }
+  std::string name = user != nullptr && *user != '\0' ? user : "operator";
+  if (host[0] != '\0') {
+    name += std::string("@") + host;
+  }
+  return name.substr(0, 64);
 }
 
 }  // namespace
@@ -65,7 +84,22 @@ int runConsole(int argc, char** argv) {
   bool loopback = false;
   std::string latency_log;
   double quit_after_s = 0.0;
+  std::string console_name = defaultConsoleName();
   cli.add_option("--robot-id", robot_id, "Robot to connect to (default: the first discovered)");
+  cli.add_option("--name", console_name,
+                 "This console's name, shown to the other consoles while it drives "
+                 "(default: $USER@hostname)")
+      ->check([](const std::string& v) -> std::string {
+        if (v.empty() || v.size() > 64) {
+          return "a name of 1 to 64 characters";
+        }
+        for (unsigned char c : v) {
+          if (c < 0x20 || c == 0x7f) {
+            return "no control characters in a name";
+          }
+        }
+        return {};
+      });
   cli.add_option("--domain", domain, "DDS domain id (0..232)")->check(CLI::Range(0, 232));
   cli.add_option("--security", security, "DDS Security directory (see docs/SECURITY.md)")
       ->check(CLI::ExistingDirectory);
@@ -86,6 +120,7 @@ int runConsole(int argc, char** argv) {
   bo.security_dir = security;
   bo.robot_id = robot_id;
   bo.loopback_only = loopback;
+  bo.console_name = console_name;
   DdsBridge::Threaded bridge(bo);
   wire(vm, bridge.bridge());
   if (!robot_id.empty()) {
@@ -107,6 +142,18 @@ int runConsole(int argc, char** argv) {
                        log_stream->flush();
                      });
   }
+
+  // Who drives, on stdout when it changes ("control: You are driving"): for logs and
+  // scripted runs.
+  QString last_control;
+  QObject::connect(&vm, &ConsoleViewModel::changed, &vm, [&vm, &last_control] {
+    const QString t = vm.controlText();
+    if (t != last_control) {
+      last_control = t;
+      std::printf("control: %s\n", t.toUtf8().constData());
+      std::fflush(stdout);
+    }
+  });
 
   MainWindow window(&vm);
   GamepadInput gamepad;
@@ -133,6 +180,7 @@ int runConsole(int argc, char** argv) {
   });
   shutdown_poll.start(100);
   const int rc = app.exec();
+  vm.releaseControl();  // release_control first, then the zero command (bridge.stop)
   vm.releaseAllKeys();
   bridge.stop();  // sends a zero command, deletes the DDS entities, joins the thread
   if (log_stream) {

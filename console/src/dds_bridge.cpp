@@ -4,6 +4,7 @@
 
 #include <QImage>
 #include <QThread>
+#include <algorithm>
 #include <chrono>
 #include <random>
 
@@ -56,12 +57,59 @@ DdsBridge::DdsBridge(BridgeOptions options, ClockFn clock, QObject* parent)
     : QObject(parent),
       options_(std::move(options)),
       clock_(clock ? std::move(clock) : ClockFn(transport::wireNow_s)),
-      hb_(makeConsoleId()) {
+      participant_name_(makeConsoleId()),
+      hb_(options_.console_name),
+      announcers_(!options_.security_dir.empty()) {
   registerConsoleMetaTypes();
+  ignored_reported_s_.fill(-1e300);
 }
 
 DdsBridge::~DdsBridge() {
   shutdown();
+}
+
+std::string DdsBridge::robotParticipantId() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return own_participant_;
+}
+
+std::uint64_t DdsBridge::ignoredCount(transport::TopicId topic) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return ignored_.at(static_cast<std::size_t>(topic));
+}
+
+void DdsBridge::onAnnouncement(const transport::RobotAnnouncement& a,
+                               const transport::Sender& sender) {
+  RobotAnnouncers::Verdict v;
+  bool warn = false;
+  std::optional<std::string> first;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    v = announcers_.onAnnouncement(a, sender);
+    if (v != RobotAnnouncers::Verdict::accepted) {
+      warn = announcers_.firstRefusal(a.robot_id, sender.participant);
+      first = announcers_.announcer(a.robot_id);
+    }
+  }
+  const QString id = QString::fromStdString(a.robot_id);
+  switch (v) {
+    case RobotAnnouncers::Verdict::accepted:
+      emit robotAnnounced(a);
+      return;
+    case RobotAnnouncers::Verdict::duplicate:
+      if (warn) {
+        emit error(tr("Two programs say they are robot %1: the console keeps the first one and "
+                      "ignores the other.")
+                       .arg(id));
+      }
+      return;
+    case RobotAnnouncers::Verdict::bad_certificate:
+      if (warn) {
+        emit error(tr("A program says it is robot %1 without robot %1's certificate: ignored.")
+                       .arg(id));
+      }
+      return;
+  }
 }
 
 void DdsBridge::start() {
@@ -70,11 +118,27 @@ void DdsBridge::start() {
     o.domain_id = options_.domain_id;
     o.security_dir = options_.security_dir;
     o.loopback_only = options_.loopback_only;
-    o.participant_name = hb_.id() + "-discovery";
+    o.participant_name = participant_name_ + "-discovery";
     discovery_node_ = std::make_unique<transport::Node>(o);
     transport::ReaderCallbacks<transport::RobotAnnouncement> cb;
-    cb.on_data = [this](const transport::RobotAnnouncement& a) { emit robotAnnounced(a); };
+    cb.on_sample = [this](const transport::RobotAnnouncement& a, const transport::Sender& s) {
+      onAnnouncement(a, s);
+    };
+    cb.on_writer_gone = [this](const transport::Sender& s) {
+      std::vector<std::string> gone;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        gone = announcers_.onWriterGone(s);
+      }
+      for (const auto& id : gone) {
+        emit robotGone(QString::fromStdString(id));
+      }
+    };
     cb.on_instance_gone = [this](const std::string& id) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        announcers_.onInstanceGone(id);
+      }
       emit robotGone(QString::fromStdString(id));
     };
     robots_reader_ = discovery_node_->createReader<transport::RobotAnnouncement>(std::move(cb));
@@ -102,6 +166,53 @@ void DdsBridge::disconnectRobot() {
   std::lock_guard<std::mutex> lock(mutex_);
   pending_frame_.reset();
   hb_.reset();
+  sent_hb_.clear();
+  own_participant_.clear();
+  ignored_.fill(0);
+  ignored_reported_s_.fill(-1e300);
+}
+
+bool DdsBridge::fromRobot(transport::TopicId topic, const std::string& robot_id,
+                          const transport::Sender& sender) {
+  const auto t = static_cast<std::size_t>(topic);
+  std::uint64_t total = 0;
+  std::optional<transport::RobotAnnouncement> back;
+  bool report = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto robot = announcers_.announcer(robot_id);
+    if (!robot) {
+      return false;  // not announced (yet): nobody to believe
+    }
+    if (sender.participant == *robot) {
+      back = announcers_.revive(robot_id, sender.participant);
+    } else if (sender.participant == own_participant_) {
+      return false;  // our own heartbeats come back to us
+    } else {
+      total = ++ignored_.at(t);
+      // Other consoles' heartbeats are ignored but not worth a word.
+      const double now = clock_();
+      report = topic != transport::TopicId::heartbeat &&
+               now - ignored_reported_s_.at(t) >= options_.ignored_report_period_s;
+      if (report) {
+        ignored_reported_s_.at(t) = now;
+      }
+    }
+  }
+  if (back) {
+    emit robotAnnounced(*back);  // it had been given up for gone (frozen a while): back
+  }
+  if (total == 0) {
+    return true;  // the robot's
+  }
+  if (report) {
+    const std::string name = transport::topicName(topic);
+    const auto slash = name.find('/');
+    emit ignoredSamples(
+        QString::fromStdString(slash == std::string::npos ? name : name.substr(slash + 1)),
+        QString::fromStdString(robot_id), static_cast<quint64>(total));
+  }
+  return false;
 }
 
 void DdsBridge::connectRobot(const QString& robot_id) {
@@ -113,20 +224,28 @@ void DdsBridge::connectRobot(const QString& robot_id) {
   const std::uint64_t gen = generation_.load();
   auto link = std::make_unique<RobotLink>();
   link->robot_id = id;
+  using transport::TopicId;
   try {
     transport::NodeOptions o;
     o.domain_id = options_.domain_id;
     o.security_dir = options_.security_dir;
     o.loopback_only = options_.loopback_only;
     o.robot_id = id;
-    o.participant_name = hb_.id();
+    o.participant_name = participant_name_;
     link->node = std::make_unique<transport::Node>(o);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      own_participant_ = link->node->participantId();
+    }
     auto& n = *link->node;
-    auto live = [this, gen] { return generation_.load() == gen; };
+    // A sample counts when this link is still the current one and the robot wrote it.
+    auto take = [this, gen, id](TopicId topic, const transport::Sender& s) {
+      return generation_.load() == gen && fromRobot(topic, id, s);
+    };
 
     transport::ReaderCallbacks<transport::VideoFrame> video;
-    video.on_data = [this, live](const transport::VideoFrame& f) {
-      if (!live()) {
+    video.on_sample = [this, take](const transport::VideoFrame& f, const transport::Sender& s) {
+      if (!take(TopicId::video, s)) {
         return;
       }
       bool post = false;
@@ -144,56 +263,69 @@ void DdsBridge::connectRobot(const QString& robot_id) {
     link->video = n.createReader<transport::VideoFrame>(std::move(video));
 
     transport::ReaderCallbacks<transport::RobotDescription> desc;
-    desc.on_data = [this, live](const transport::RobotDescription& d) {
-      if (live()) {
+    desc.on_sample = [this, take](const transport::RobotDescription& d,
+                                  const transport::Sender& s) {
+      if (take(TopicId::robot_description, s)) {
         emit robotDescription(d);
       }
     };
     link->description = n.createReader<transport::RobotDescription>(std::move(desc));
 
     transport::ReaderCallbacks<transport::Odometry> odo;
-    odo.on_data = [this, live](const transport::Odometry& m) {
-      if (live()) {
+    odo.on_sample = [this, take](const transport::Odometry& m, const transport::Sender& s) {
+      if (take(TopicId::odometry, s)) {
         emit odometry(m);
       }
     };
     link->odometry = n.createReader<transport::Odometry>(std::move(odo));
 
     transport::ReaderCallbacks<transport::Scan> sc;
-    sc.on_data = [this, live](const transport::Scan& m) {
-      if (live()) {
+    sc.on_sample = [this, take](const transport::Scan& m, const transport::Sender& s) {
+      if (take(TopicId::scan, s)) {
         emit scan(m);
       }
     };
     link->scan = n.createReader<transport::Scan>(std::move(sc));
 
     transport::ReaderCallbacks<transport::NavStatus> ns;
-    ns.on_data = [this, live](const transport::NavStatus& m) {
-      if (live()) {
+    ns.on_sample = [this, take](const transport::NavStatus& m, const transport::Sender& s) {
+      if (take(TopicId::nav_status, s)) {
         emit navStatus(m);
       }
     };
     link->nav_status = n.createReader<transport::NavStatus>(std::move(ns));
 
     transport::ReaderCallbacks<transport::Path> pa;
-    pa.on_data = [this, live](const transport::Path& m) {
-      if (live()) {
+    pa.on_sample = [this, take](const transport::Path& m, const transport::Sender& s) {
+      if (take(TopicId::path, s)) {
         emit path(m);
       }
     };
     link->path = n.createReader<transport::Path>(std::move(pa));
 
     transport::ReaderCallbacks<transport::Heartbeat> hb;
-    hb.on_data = [this, live, id](const transport::Heartbeat& m) {
-      if (!live() || m.sender_id.rfind("console-", 0) == 0) {
-        return;  // another console on the same robot, or ourselves
+    hb.on_sample = [this, take](const transport::Heartbeat& m, const transport::Sender& s) {
+      if (!take(TopicId::heartbeat, s)) {
+        return;
       }
-      std::optional<LinkSample> s;
+      std::optional<transport::LinkSample> sample;
+      double rtt = 0.0;
+      double offset = 0.0;
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        s = hb_.onReceive(m, clock_());
+        // The robot sends one heartbeat per console it hears; only the ones answering ours
+        // are about our link (the others echo another console's stamps).
+        const bool ours = std::any_of(sent_hb_.begin(), sent_hb_.end(), [&](const auto& e) {
+          return e.first == m.echo_seq && e.second == m.echo_send_stamp_s;
+        });
+        if (!ours) {
+          return;
+        }
+        sample = hb_.onReceive(m, clock_());
+        rtt = hb_.sync().rttS();
+        offset = hb_.sync().offsetS();
       }
-      emit heartbeat(s.has_value(), s ? hb_.sync().rttS() : 0.0, s ? hb_.sync().offsetS() : 0.0);
+      emit heartbeat(sample.has_value(), sample ? rtt : 0.0, sample ? offset : 0.0);
     };
     link->heartbeat_in = n.createReader<transport::Heartbeat>(std::move(hb));
     link->heartbeat_out = n.createWriter<transport::Heartbeat>();
@@ -201,11 +333,17 @@ void DdsBridge::connectRobot(const QString& robot_id) {
     link->cmd_goal = n.createWriter<transport::CmdGoal>();
     link->cmd_control = n.createWriter<transport::CmdControl>();
   } catch (const std::exception& e) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      own_participant_.clear();
+    }
     emit error(tr("Cannot connect to robot %1: %2").arg(robot_id).arg(e.what()));
     return;
   }
+  const QString participant = QString::fromStdString(link->node->participantId());
   link_ = std::move(link);
   emit connected(robot_id);
+  emit ownParticipant(robot_id, participant);
 }
 
 void DdsBridge::decodePending() {
@@ -250,6 +388,10 @@ void DdsBridge::sendHeartbeat() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     hb = hb_.makeHeartbeat(clock_());
+    sent_hb_.emplace_back(hb.seq, hb.send_stamp_s);
+    while (sent_hb_.size() > transport::HeartbeatExchange::kSentKept) {
+      sent_hb_.pop_front();
+    }
   }
   link_->heartbeat_out->write(hb);
 }

@@ -6,6 +6,7 @@
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QKeyEvent>
+#include <QKeySequence>
 #include <QLabel>
 #include <QPushButton>
 #include <QScrollArea>
@@ -28,24 +29,6 @@ QPushButton* bigButton(const QString& text, QWidget* parent) {
   b->setFocusPolicy(Qt::NoFocus);  // keys belong to the console, not to buttons
   b->setMinimumHeight(44);
   return b;
-}
-
-QString navStateWords(const std::string& state) {
-  if (state == "idle")
-    return QObject::tr("Idle");
-  if (state == "navigating")
-    return QObject::tr("Driving to the goal");
-  if (state == "aligning")
-    return QObject::tr("Turning at the goal");
-  if (state == "arrived")
-    return QObject::tr("Arrived");
-  if (state == "failed")
-    return QObject::tr("Could not get there");
-  if (state == "cancelled")
-    return QObject::tr("Goal cancelled");
-  if (state == "suspended")
-    return QObject::tr("Paused (link lost)");
-  return QString::fromStdString(state);
 }
 
 }  // namespace
@@ -83,6 +66,17 @@ MainWindow::MainWindow(ConsoleViewModel* model, QWidget* parent)
   col->addWidget(robot_label);
   col->addWidget(picker_);
 
+  // Who drives: "You are driving", "Watching — op1 is driving", "Nobody is driving".
+  control_label_ = new QLabel(side);
+  control_label_->setWordWrap(true);
+  control_label_->setTextFormat(Qt::RichText);
+  control_label_->setAccessibleName(tr("Who is driving"));
+  col->addWidget(control_label_);
+  take_control_button_ = bigButton(tr("Take control\n(Ctrl+T)"), side);
+  take_control_button_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_T));
+  take_control_button_->setAccessibleName(tr("Take control"));
+  col->addWidget(take_control_button_);
+
   mode_button_ = bigButton(QString(), side);
   mode_button_->setCheckable(true);
   mode_button_->setMinimumHeight(56);
@@ -108,7 +102,8 @@ MainWindow::MainWindow(ConsoleViewModel* model, QWidget* parent)
   video_label_ = new QLabel(status);
   nav_label_ = new QLabel(status);
   speed_label_ = new QLabel(status);
-  for (QLabel* l : {link_label_, video_label_, nav_label_, speed_label_}) {
+  ignored_label_ = new QLabel(status);
+  for (QLabel* l : {link_label_, video_label_, nav_label_, speed_label_, ignored_label_}) {
     l->setWordWrap(true);
     l->setTextFormat(Qt::RichText);
     sl->addWidget(l);
@@ -133,6 +128,7 @@ MainWindow::MainWindow(ConsoleViewModel* model, QWidget* parent)
   setCentralWidget(central);
 
   connect(mode_button_, &QPushButton::clicked, model_, [this] { model_->toggleMode(); });
+  connect(take_control_button_, &QPushButton::clicked, model_, [this] { model_->takeControl(); });
   connect(stop, &QPushButton::clicked, model_, [this] { model_->stop(); });
   connect(cancel, &QPushButton::clicked, model_, [this] { model_->escape(); });  // as Esc
   connect(up, &QPushButton::clicked, model_, [this] { handleKey(Qt::Key_PageUp, true, false); });
@@ -174,6 +170,7 @@ void MainWindow::restoreSettings() {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
+  model_->releaseControl();  // first: release_control goes out before the zero command
   model_->releaseAllKeys();
   QSettings s;
   s.setValue("window/geometry", saveGeometry());
@@ -333,11 +330,22 @@ QString MainWindow::navText() const {
   if (model_->goalActive()) {
     t += tr(", %1 m left").arg(n.distance_left_m, 0, 'f', 1);
   }
-  if (!n.reason.empty() && n.reason != n.state) {  // "cancelled" twice says nothing more
+  if (!n.reason.empty() && n.reason != core::navStateName(n.state)) {  // "cancelled" twice
     // Long tokens get break chances: the label wraps the whole reason, no word is cut off.
     t += QStringLiteral("<br>") + breakableText(QString::fromStdString(n.reason)).toHtmlEscaped();
   }
   return t;
+}
+
+QString MainWindow::controlText() const {
+  const QString t = model_->controlText();
+  if (t.isEmpty()) {
+    return {};
+  }
+  const bool me = model_->controlState() == ControlState::driving;
+  return QStringLiteral("<b>%1</b>%2")
+      .arg(breakableText(t).toHtmlEscaped(),
+           me ? QString() : QStringLiteral("<br>") + tr("Press Take control (Ctrl+T) to drive."));
 }
 
 void MainWindow::rebuildPicker() {
@@ -377,6 +385,15 @@ void MainWindow::refresh() {
                             .arg(std::abs(o.v_mps) < 0.005 ? 0.0 : o.v_mps, 0, 'f', 2)
                             .arg(core::radToDeg(o.w_radps), 0, 'f', 0));
   notice_label_->setText(model_->lastNotice());
+  control_label_->setText(controlText());
+  const ControlState c = model_->controlState();
+  take_control_button_->setEnabled(c == ControlState::watching || c == ControlState::free);
+  const QString ignored = model_->ignoredText();
+  ignored_label_->setVisible(!ignored.isEmpty());
+  ignored_label_->setText(ignored.isEmpty()
+                              ? QString()
+                              : QStringLiteral("<font color='#b00000'>%1</font>")
+                                    .arg(breakableText(ignored).toHtmlEscaped()));
   rebuildPicker();
   const QString id = model_->connectedRobotId();
   setWindowTitle(id.isEmpty() ? tr("ClickGo console") : tr("ClickGo console — %1").arg(id));

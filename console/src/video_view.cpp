@@ -228,7 +228,13 @@ QString VideoView::labelFor(const VideoOverlays& o) const {
     return {};
   }
   QString text;
-  if (o.hover_ok) {
+  const ControlState control = model_->controlState();
+  const bool watching = control == ControlState::watching || control == ControlState::free;
+  if (o.hover_ok && watching) {
+    // The preview works for a watcher too, but a click would not be sent.
+    text = QStringLiteral("\u2714 ") + tr("Free floor (%1 m): press Take control to drive")
+                                           .arg(model_->hover().hit.point_m.norm(), 0, 'f', 1);
+  } else if (o.hover_ok) {
     const double dist_m = model_->hover().hit.point_m.norm();
     text = QStringLiteral("\u2714 ") + (o.keyboard_cursor ? tr("Press Enter to drive here (%1 m)")
                                                           : tr("Click to drive here (%1 m)"))

@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "clickgo/console/status_text.hpp"
+
 namespace clickgo::console {
 
 void registerConsoleMetaTypes() {
@@ -79,8 +81,163 @@ std::optional<double> ConsoleViewModel::videoLatencyS() const {
 }
 
 bool ConsoleViewModel::goalActive() const {
-  return has_nav_ &&
-         (nav_.state == "navigating" || nav_.state == "aligning" || nav_.state == "suspended");
+  return has_nav_ && core::isGoalPending(nav_.state);
+}
+
+// ---------------------------------------------------------------- control
+
+ControlState ConsoleViewModel::controlState() const {
+  if (!has_nav_ || own_participant_.isEmpty()) {
+    return ControlState::unknown;
+  }
+  if (nav_.controller_participant.empty()) {
+    return ControlState::free;
+  }
+  return nav_.controller_participant == own_participant_.toStdString() ? ControlState::driving
+                                                                       : ControlState::watching;
+}
+
+QString ConsoleViewModel::controlText() const {
+  switch (controlState()) {
+    case ControlState::driving:
+      return tr("You are driving");
+    case ControlState::watching:
+      return tr("Watching — %1 is driving")
+          .arg(nav_.controller_id.empty() ? tr("another console") : controllerName());
+    case ControlState::free:
+      return tr("Nobody is driving");
+    case ControlState::unknown:
+    default:
+      return robot_id_.isEmpty() ? QString() : tr("Waiting for the robot's status…");
+  }
+}
+
+QString ConsoleViewModel::notDrivingText() const {
+  switch (controlState()) {
+    case ControlState::watching:
+      return tr("You are watching: press Take control to drive.");
+    case ControlState::free:
+      return tr("Nobody is driving: press Take control to drive.");
+    case ControlState::driving:
+      return released_ ? tr("You gave control back: nothing was sent.") : QString();
+    case ControlState::unknown:
+    default:
+      return robot_id_.isEmpty() ? tr("No robot yet: nothing was sent.")
+                                 : tr("Waiting for the robot's status: nothing was sent.");
+  }
+}
+
+bool ConsoleViewModel::mayDrive() {
+  if (driving() && !released_) {
+    return true;
+  }
+  postNotice(notDrivingText());
+  return false;
+}
+
+void ConsoleViewModel::takeControl() {
+  if (driving() && !released_) {
+    postNotice(tr("You are driving already."));
+    return;
+  }
+  if (robot_id_.isEmpty() || own_participant_.isEmpty()) {
+    postNotice(tr("No robot yet: there is nothing to take control of."));
+    return;
+  }
+  if (linkState() != LinkState::up) {
+    postNotice(tr("No connection to the robot: control cannot be taken now."));
+    return;
+  }
+  released_ = false;
+  auto_take_decided_ = true;  // the operator decides from now on
+  sendControl(transport::CmdControl::Command::take_control);
+  postNotice(controlState() == ControlState::watching
+                 ? tr("Asking the robot for control (%1 is driving)…").arg(controllerName())
+                 : tr("Asking the robot for control…"));
+}
+
+void ConsoleViewModel::releaseControl() {
+  if (!driving() || released_) {
+    return;
+  }
+  sendControl(transport::CmdControl::Command::release_control);
+  released_ = true;
+  drive_.releaseAll();  // nothing more goes out for this robot but Stop
+}
+
+void ConsoleViewModel::autoTakeControl() {
+  if (auto_take_decided_ || robot_id_.isEmpty() || own_participant_.isEmpty() || !has_nav_ ||
+      linkState() != LinkState::up) {
+    return;
+  }
+  auto_take_decided_ = true;  // once per connection: later, the operator decides
+  if (controlState() == ControlState::free) {
+    sendControl(transport::CmdControl::Command::take_control);
+  }
+}
+
+void ConsoleViewModel::controlChanged(ControlState before) {
+  const ControlState after = controlState();
+  if (after == before) {
+    return;
+  }
+  if (after == ControlState::driving) {
+    released_ = false;
+    postNotice(tr("You are driving %1.").arg(robot_id_));
+    // The robot keeps its own mode across a change of hands: bring it to the one shown here.
+    const Mode robot_mode =
+        nav_.mode == core::ControlMode::joystick ? Mode::joystick : Mode::click;
+    if (robot_mode != mode_) {
+      sendControl(transport::CmdControl::Command::set_mode, modeName(mode_));
+    }
+  } else if (before == ControlState::driving) {
+    drive_.releaseAll();  // held keys no longer drive (and send nothing: not in control)
+    if (!released_) {
+      postNotice(after == ControlState::watching
+                     ? tr("%1 took control: you are watching now.")
+                           .arg(nav_.controller_id.empty() ? tr("Another console")
+                                                           : controllerName())
+                     : tr("You are no longer driving: press Take control to drive."));
+    }
+  }
+}
+
+void ConsoleViewModel::setOwnParticipant(const QString& robot_id, const QString& participant_id) {
+  if (robot_id != robot_id_) {
+    return;  // from a robot left meanwhile
+  }
+  const ControlState before = controlState();
+  own_participant_ = participant_id;
+  controlChanged(before);
+  autoTakeControl();
+  emit changed();
+}
+
+QString ConsoleViewModel::ignoredText() const {
+  const double now = clock_();
+  QStringList words;
+  for (const auto& [topic, when] : ignored_topics_) {
+    if (now - when <= options_.ignored_shown_s) {
+      words << topicWords(topic);
+    }
+  }
+  if (words.isEmpty()) {
+    return {};
+  }
+  QString list = words.front();
+  for (int i = 1; i < words.size(); ++i) {
+    list += (i + 1 == words.size() ? tr(" and ") : QStringLiteral(", ")) + words[i];
+  }
+  return tr("Ignoring %1 from another program in robot %2's group").arg(list, robot_id_);
+}
+
+void ConsoleViewModel::onIgnoredSamples(const QString& topic, const QString& robot_id,
+                                        quint64 /*total*/) {
+  if (robot_id != robot_id_) {
+    return;
+  }
+  ignored_topics_[topic] = clock_();
+  emit changed();
 }
 
 QString ConsoleViewModel::bannerText() const {
@@ -163,16 +320,25 @@ void ConsoleViewModel::onScan(const transport::Scan& s) {
 }
 
 void ConsoleViewModel::onNavStatus(const transport::NavStatus& s) {
+  // A refusal is in the first status after it; the status goes to every console, so it is
+  // shown here only if this console has just sent something.
   const bool new_refusal =
       !s.refusal.empty() && (s.goal_id != nav_.goal_id || !has_nav_ || s.refusal != nav_.refusal);
+  const ControlState before = controlState();
   nav_ = s;
   has_nav_ = true;
-  if (new_refusal) {
-    const auto r = core::refusalFromCode(s.refusal);
-    postNotice(tr("The robot refused the goal: %1")
-                   .arg(r ? QString::fromStdString(std::string(core::refusalMessage(*r)))
-                          : QString::fromStdString(s.refusal)));
+  if (new_refusal && clock_() - last_sent_s_ <= options_.refusal_own_window_s) {
+    if (const auto c = core::parseCommandRefusal(s.refusal)) {
+      postNotice(commandRefusalWords(*c, controllerName()));
+    } else {
+      const auto r = core::refusalFromCode(s.refusal);
+      postNotice(tr("The robot refused the goal: %1")
+                     .arg(r ? QString::fromStdString(std::string(core::refusalMessage(*r)))
+                            : QString::fromStdString(s.refusal)));
+    }
   }
+  controlChanged(before);
+  autoTakeControl();
   emit changed();
 }
 
@@ -239,6 +405,11 @@ void ConsoleViewModel::onConnected(const QString& robot_id) {
     return;
   }
   robot_id_ = robot_id;
+  own_participant_.clear();
+  auto_take_decided_ = false;
+  released_ = false;
+  ignored_topics_.clear();
+  drive_.releaseAll();
   has_robot_ = false;
   has_frame_ = false;
   has_nav_ = false;
@@ -257,6 +428,7 @@ void ConsoleViewModel::selectRobot(const QString& robot_id) {
   if (robot_id.isEmpty() || robot_id == robot_id_) {
     return;
   }
+  releaseControl();  // before the bridge leaves the robot (and sends its zero command)
   onConnected(robot_id);
   emit connectRobot(robot_id);
 }
@@ -279,7 +451,7 @@ bool ConsoleViewModel::clicksAllowed() {
     postNotice(tr("The video is frozen: the click was ignored."));
     return false;
   }
-  return true;
+  return mayDrive();
 }
 
 void ConsoleViewModel::pressAt(const core::Pixel& frame_px) {
@@ -322,7 +494,7 @@ bool ConsoleViewModel::releaseAt(const core::Pixel& frame_px) {
 }
 
 bool ConsoleViewModel::clickAt(const core::Pixel& frame_px, std::optional<double> heading_rad) {
-  if (mode_ != Mode::click) {
+  if (mode_ != Mode::click && driving()) {
     setMode(Mode::click);  // a click on the video means "go there"
   }
   if (!clicksAllowed()) {
@@ -347,6 +519,7 @@ bool ConsoleViewModel::clickAt(const core::Pixel& frame_px, std::optional<double
   g.v_px = frame_px.v;
   g.has_heading = heading_rad.has_value();
   g.heading_rad = heading_rad.value_or(0.0);
+  last_sent_s_ = clock_();
   emit goalCommand(g);
   postNotice(tr("Goal sent: %1 m ahead, %2 m to the %3.")
                  .arg(hit.point_m.x(), 0, 'f', 1)
@@ -365,6 +538,9 @@ void ConsoleViewModel::enterJoystickFromInput() {
 }
 
 void ConsoleViewModel::keyPressed(DriveKey key) {
+  if (!mayDrive()) {
+    return;  // watching: the key drives nothing (the operator is told why)
+  }
   if (drive_.press(key)) {
     enterJoystickFromInput();
     tick();
@@ -383,6 +559,14 @@ void ConsoleViewModel::releaseAllKeys() {
 }
 
 void ConsoleViewModel::setGamepad(bool deadman, double stick_x, double stick_y) {
+  if (!driving() || released_) {
+    if (deadman && !gamepad_deadman_) {
+      postNotice(notDrivingText());
+    }
+    gamepad_deadman_ = deadman;
+    return;
+  }
+  gamepad_deadman_ = deadman;
   const bool was = drive_.active();
   drive_.setGamepad(deadman, stick_x, stick_y);
   if (!was && drive_.active()) {
@@ -392,37 +576,51 @@ void ConsoleViewModel::setGamepad(bool deadman, double stick_x, double stick_y) 
 }
 
 void ConsoleViewModel::sendDrive(const DriveCommand& c) {
+  if (!driving() || released_) {
+    return;  // not in control: the robot would refuse it
+  }
   transport::CmdVelocity cmd;
   cmd.stamp_s = clock_();
   cmd.seq = ++vel_seq_;
   cmd.v_mps = c.v_mps;
   cmd.w_radps = c.w_radps;
   cmd.deadman = c.deadman;
+  last_sent_s_ = clock_();
   emit velocityCommand(cmd);
 }
 
-void ConsoleViewModel::sendControl(transport::CmdControl::Command command, const std::string& mode,
+bool ConsoleViewModel::sendControl(transport::CmdControl::Command command, const std::string& mode,
                                    const core::JointValues& joints) {
+  using Command = transport::CmdControl::Command;
+  const bool anyone = command == Command::stop || command == Command::take_control ||
+                      command == Command::release_control;
+  if (!anyone && !mayDrive()) {
+    return false;
+  }
   transport::CmdControl c;
   c.stamp_s = clock_();
   c.seq = ++ctl_seq_;
   c.command = command;
   c.mode = mode;
   c.joints_deg = joints;
+  last_sent_s_ = clock_();
   emit controlCommand(c);
+  return true;
 }
 
 void ConsoleViewModel::stop() {
+  // Stop works for everyone, driving or watching.
   drive_.releaseAll();
   tick();
-  sendDrive(DriveCommand{});
+  sendDrive(DriveCommand{});  // (only while driving)
   sendControl(transport::CmdControl::Command::stop);
   postNotice(tr("Stop."));
 }
 
 void ConsoleViewModel::cancelGoal() {
-  sendControl(transport::CmdControl::Command::cancel);
-  postNotice(tr("Goal cancelled."));
+  if (sendControl(transport::CmdControl::Command::cancel)) {
+    postNotice(tr("Goal cancelled."));
+  }
 }
 
 void ConsoleViewModel::setMode(Mode m) {
@@ -438,11 +636,18 @@ void ConsoleViewModel::setMode(Mode m) {
     drive_.releaseAll();
     tick();
   }
-  sendControl(transport::CmdControl::Command::set_mode, modeName(m));
+  if (driving() && !released_) {  // else the mode is sent when control is taken
+    sendControl(transport::CmdControl::Command::set_mode, modeName(m));
+  }
   emit changed();
 }
 
 void ConsoleViewModel::toggleMode() {
+  const ControlState c = controlState();
+  if (c == ControlState::watching || c == ControlState::free) {
+    postNotice(notDrivingText());  // the mode is the driver's
+    return;
+  }
   setMode(mode_ == Mode::click ? Mode::joystick : Mode::click);
 }
 
@@ -462,6 +667,9 @@ void ConsoleViewModel::lookDown(int steps) {
 }
 
 void ConsoleViewModel::tilt(double delta_deg) {
+  if (!mayDrive()) {
+    return;
+  }
   if (joints_cmd_.empty() && has_robot_) {
     joints_cmd_ = robot_.robot.joints_deg;
   }
@@ -499,6 +707,7 @@ void ConsoleViewModel::tick() {
     sendDrive(*c);
   }
   autoSelectRobot();  // the wait for the last robot used may be over
+  autoTakeControl();  // once the link is up
   const LinkState link = linkState();
   const bool vlost = videoLost();
   if (link != last_link_state_ || vlost != last_video_lost_) {

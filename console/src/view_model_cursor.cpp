@@ -146,7 +146,14 @@ bool ConsoleViewModel::removeFloorCursor() {
 void ConsoleViewModel::escape() {
   const bool had_cursor = removeFloorCursor();
   const bool had_goal = goalActive();
-  sendControl(transport::CmdControl::Command::cancel);  // SPEC §4: Esc cancels the goal
+  if (!driving()) {
+    // Watching: the goal is the driver's; Esc only takes the floor cursor away.
+    postNotice(had_cursor ? tr("Floor cursor removed.") : notDrivingText());
+    return;
+  }
+  if (!sendControl(transport::CmdControl::Command::cancel)) {  // Esc cancels the goal
+    return;
+  }
   if (had_cursor) {
     postNotice(had_goal ? tr("Floor cursor removed, goal cancelled.")
                         : tr("Floor cursor removed."));

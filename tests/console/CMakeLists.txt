@@ -7,10 +7,11 @@ add_executable(test_console
   console_test_util.hpp
   test_main.cpp
   test_frame_geometry.cpp
-  test_clock_sync.cpp
   test_drive_input.cpp
   test_status_text.cpp
   test_view_model.cpp
+  test_control.cpp
+  test_bridge_trust.cpp
   test_widgets.cpp)
 target_link_libraries(test_console PRIVATE clickgo_console_lib Qt5::Test GTest::gtest
   clickgo_warnings)

@@ -30,7 +30,26 @@ inline ShownFrame makeFrame(const core::RobotConfig& robot, std::uint64_t id, do
   return f;
 }
 
-/// A view-model with a robot, a frame and an up link at t = 100 s.
+/// The GUID prefix the tests give the console's own robot participant.
+inline const char* kSelf = "0102030405060708090a0b0c";
+/// Another console's.
+inline const char* kOther = "aaaaaaaaaaaaaaaaaaaaaaaa";
+
+/// A navigation status with this console (kSelf) in control, or another one, or nobody.
+inline transport::NavStatus statusWith(const std::string& controller_participant,
+                                       const std::string& controller_id,
+                                       core::NavState state = core::NavState::idle) {
+  transport::NavStatus s;
+  s.state = state;
+  s.controller_participant = controller_participant;
+  s.controller_id = controller_id;
+  return s;
+}
+inline transport::NavStatus drivingStatus(core::NavState state = core::NavState::idle) {
+  return statusWith(kSelf, "me@desk", state);
+}
+
+/// A view-model with a robot, a frame, an up link at t = 100 s, and this console in control.
 struct Rig {
   double t_s = 100.0;
   core::RobotConfig robot = webot();
@@ -47,6 +66,8 @@ struct Rig {
     transport::Odometry o;
     o.stamp_s = t_s;
     vm.onOdometry(o);
+    vm.setOwnParticipant("webot-1", kSelf);
+    vm.onNavStatus(drivingStatus());
   }
   /// Moves time on, keeping the link and the video alive.
   void advance(double dt_s, bool keep_alive = true) {

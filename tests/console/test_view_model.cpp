@@ -126,8 +126,7 @@ TEST(ViewModel, LostLinkOrVideoRefusesClicksAndShowsBanner) {
 
 TEST(ViewModel, JoystickKeysCancelAGoalAndSwitchMode) {
   Rig r;
-  transport::NavStatus ns;
-  ns.state = "navigating";
+  auto ns = test::drivingStatus(core::NavState::navigating);
   ns.goal = {2.0, 0.0, 0.0};
   ns.goal_id = 5;
   r.vm.onNavStatus(ns);
@@ -168,8 +167,7 @@ TEST(ViewModel, JoystickKeysCancelAGoalAndSwitchMode) {
 
 TEST(ViewModel, OverlaysOfGoalPathAndLidar) {
   Rig r;
-  transport::NavStatus ns;
-  ns.state = "navigating";
+  auto ns = test::drivingStatus(core::NavState::navigating);
   ns.goal = {2.5, 0.5, 0.3};
   r.vm.onNavStatus(ns);
   transport::Path path;
@@ -200,8 +198,7 @@ TEST(ViewModel, OverlaysOfGoalPathAndLidar) {
 
 TEST(ViewModel, PathIsDrawnOnlyUpToTheGoal) {
   Rig r;
-  transport::NavStatus ns;
-  ns.state = "navigating";
+  auto ns = test::drivingStatus(core::NavState::navigating);
   ns.goal = {2.0, 0.0, 0.0};
   r.vm.onNavStatus(ns);
   transport::Path path;  // a trajectory running on to 4 m, then the goal appended
@@ -249,6 +246,8 @@ TEST(ViewModel, LookDownFollowsEachRobotsTiltSign) {
     d.robot =
         core::loadRobotConfig(std::string(CLICKGO_TEST_RESOURCE_DIR) + "/robots/" + name + ".yaml");
     vm.onRobotDescription(d);
+    vm.setOwnParticipant("", test::kSelf);
+    vm.onNavStatus(test::drivingStatus());
     QSignalSpy ctl(&vm, &ConsoleViewModel::controlCommand);
     vm.lookDown(+1);
     ASSERT_EQ(ctl.count(), 1) << name;

@@ -496,8 +496,7 @@ TEST(MainWindow, LongNavigationReasonWrapsAndStaysWholeInASmallWindow) {
   MainWindow w(&r.vm);
   w.resize(1024, 700);
   w.show();
-  transport::NavStatus s;
-  s.state = "navigating";
+  auto s = test::drivingStatus(core::NavState::navigating);
   s.goal_id = 7;
   s.distance_left_m = 1.4;
   s.reason =

@@ -3,19 +3,29 @@
 /// @brief The DDS side of the console. A QObject meant to live in its own QThread: it owns
 /// the transport nodes, decodes JPEG frames in its thread and reaches the GUI only through
 /// signals (queued across threads). Transport callbacks only store data and post.
+///
+/// It believes only the robot: of the connected robot's partition it passes on the video,
+/// description, odometry, scan, navigation status, path and heartbeats written by the
+/// participant that announces that robot on clickgo/robots (RobotAnnouncers), and ignores,
+/// counts and reports (ignoredSamples, at most once per ignored_report_period_s per topic)
+/// what any other participant writes there. It carries data only: who is in control is the
+/// view-model's business.
 
 #include <QObject>
 #include <QString>
 #include <QTimer>
+#include <array>
 #include <atomic>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
 
-#include "clickgo/console/clock_sync.hpp"
+#include "clickgo/console/robot_trust.hpp"
 #include "clickgo/console/shown_frame.hpp"
+#include "clickgo/transport/heartbeat.hpp"
 #include "clickgo/transport/messages.hpp"
 
 namespace clickgo::transport {
@@ -24,16 +34,22 @@ template <class M>
 class Writer;
 template <class M>
 class Reader;
+enum class TopicId;
 }  // namespace clickgo::transport
 
 namespace clickgo::console {
 
 struct BridgeOptions {
   int domain_id = 0;
-  std::string security_dir;
+  std::string security_dir;  ///< non-empty: DDS Security on (announcers need the robot's CN)
   std::string robot_id;  ///< connect to this robot at start (else wait for a pick)
+  /// The console's name for people: the sender_id of its heartbeats, which the agent shows
+  /// as the name of the console in control.
+  std::string console_name = "console";
   bool loopback_only = false;
   double heartbeat_period_s = 0.1;  ///< 10 Hz, as the agent expects
+  /// Ignored samples of a topic are reported at most this often.
+  double ignored_report_period_s = 3.0;
 };
 
 class DdsBridge : public QObject {
@@ -47,6 +63,15 @@ class DdsBridge : public QObject {
   /// @brief Creates a thread, moves a bridge there and starts it; stopping the returned
   /// handle (destructor) shuts the bridge down in its thread and joins.
   class Threaded;
+
+  /// @brief The GUID prefix of the participant of the robot node (what the agent names in
+  /// NavStatus::controller_participant when this console is in control); empty when not
+  /// connected. Thread-safe.
+  std::string robotParticipantId() const;
+  /// @brief Samples of the connected robot's partition ignored since connecting because
+  /// another participant than the robot's wrote them (own heartbeats not counted).
+  /// Thread-safe.
+  std::uint64_t ignoredCount(transport::TopicId topic) const;
 
  public slots:
   /// @brief Creates the discovery node (and the robot node if a robot id was given).
@@ -69,7 +94,14 @@ class DdsBridge : public QObject {
   void scan(const clickgo::transport::Scan& s);
   void navStatus(const clickgo::transport::NavStatus& s);
   void path(const clickgo::transport::Path& p);
+  /// @brief A heartbeat of the robot that answers ours (sample set when it is a new echo).
   void heartbeat(bool has_sample, double rtt_s, double offset_s);
+  /// @brief The robot node exists: its participant's GUID prefix (after connected()).
+  void ownParticipant(const QString& robot_id, const QString& participant_id);
+  /// @brief Samples of `topic` ("video", "nav_status", ... as transport::topicName without
+  /// "clickgo/") from another participant than robot_id's were ignored: `total` since
+  /// connecting. Not for heartbeats (other consoles send them, rightly).
+  void ignoredSamples(const QString& topic, const QString& robot_id, quint64 total);
   void error(const QString& text);
 
  private slots:
@@ -79,6 +111,11 @@ class DdsBridge : public QObject {
  private:
   struct RobotLink;
   void disconnectRobot();
+  /// @brief Whether a sample of `topic` in robot_id's partition comes from robot_id's
+  /// announcer; counts (and reports) the ones that do not. Called on DDS threads.
+  bool fromRobot(transport::TopicId topic, const std::string& robot_id,
+                 const transport::Sender& sender);
+  void onAnnouncement(const transport::RobotAnnouncement& a, const transport::Sender& sender);
 
   BridgeOptions options_;
   ClockFn clock_;
@@ -88,11 +125,21 @@ class DdsBridge : public QObject {
   std::unique_ptr<RobotLink> link_;
   std::atomic<std::uint64_t> generation_{0};
 
-  std::mutex mutex_;  // guards the fields below (written by DDS threads)
+  std::string participant_name_;  ///< of the DDS participants (unique per process)
+
+  mutable std::mutex mutex_;  // guards the fields below (written by DDS threads)
   std::optional<transport::VideoFrame> pending_frame_;
   double pending_receive_s_ = 0.0;
   bool decode_posted_ = false;
-  HeartbeatExchange hb_;
+  transport::HeartbeatExchange hb_;
+  /// (seq, send stamp) of our recent heartbeats: the robot answers every console, and only
+  /// its answers to ours go into hb_.
+  std::deque<std::pair<std::uint64_t, double>> sent_hb_;
+  RobotAnnouncers announcers_;
+  std::string own_participant_;  ///< of the robot node
+  static constexpr std::size_t kTopics = 11;
+  std::array<std::uint64_t, kTopics> ignored_{};
+  std::array<double, kTopics> ignored_reported_s_{};
 };
 
 /// @brief Owns a QThread running a DdsBridge; destruction shuts down and joins.

@@ -27,10 +27,18 @@ class MainWindow : public QMainWindow {
   MiniMap* miniMap() const { return map_; }
   QPushButton* modeButton() const { return mode_button_; }
   QComboBox* robotPicker() const { return picker_; }
+  /// @brief Take control (Ctrl+T): enabled while another console or nobody drives.
+  QPushButton* takeControlButton() const { return take_control_button_; }
   /// @brief Status texts (for tests and accessibility).
   QString linkText() const;
   QString videoText() const;
   QString navText() const;
+  /// @brief "You are driving" / "Watching — NAME is driving" / "Nobody is driving" (rich
+  /// text; the latter two say how to take control).
+  QString controlText() const;
+  /// @brief The status line about ignored samples from another program (tests).
+  QLabel* ignoredLabel() const { return ignored_label_; }
+  QLabel* controlLabel() const { return control_label_; }
   /// @brief The status box's navigation label (tests: it must show the whole text).
   QLabel* navLabel() const { return nav_label_; }
   /// @brief Handles a console key; true if it was one (used by the event filter).
@@ -56,6 +64,9 @@ class MainWindow : public QMainWindow {
   MiniMap* map_ = nullptr;
   QComboBox* picker_ = nullptr;
   QPushButton* mode_button_ = nullptr;
+  QPushButton* take_control_button_ = nullptr;
+  QLabel* control_label_ = nullptr;
+  QLabel* ignored_label_ = nullptr;
   QLabel* link_label_ = nullptr;
   QLabel* video_label_ = nullptr;
   QLabel* nav_label_ = nullptr;

@@ -4,6 +4,8 @@
 
 #include <QString>
 
+#include "clickgo/core/states.hpp"
+
 namespace clickgo::console {
 
 /// @brief A short duration for the status panel, given in seconds.
@@ -25,5 +27,17 @@ QString headingWords(double turn_deg);
 /// So a word-wrapped label never runs a long token (a path, a code) off its edge, while
 /// ordinary words are left alone. Apply it before toHtmlEscaped() for rich text.
 QString breakableText(const QString& text);
+
+/// @brief A navigation state in words: "Idle", "Driving to the goal", "Turning at the goal",
+/// "Arrived", "Could not get there", "Goal cancelled", "Paused (link lost)".
+QString navStateWords(core::NavState state);
+
+/// @brief A refused command in plain words. `controller` is the name of the console in
+/// control (may be empty), for "op1 is driving: …".
+QString commandRefusalWords(core::CommandRefusal refusal, const QString& controller);
+
+/// @brief A telemetry topic ("video", "nav_status", … as the bridge names it) in words:
+/// "video", "navigation status", "lidar scans", …; unknown names as they are.
+QString topicWords(const QString& topic);
 
 }  // namespace clickgo::console

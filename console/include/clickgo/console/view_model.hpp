@@ -4,27 +4,43 @@
 /// link and video health, mode and input arbitration, hover checks, overlays. Widgets
 /// draw what it computes and forward user input to it; the DDS bridge feeds it through
 /// queued signals and sends what it emits. Tests drive it directly.
+///
+/// Control: one console drives a robot at a time, the others watch. The robot names the
+/// console in control in its navigation status (controller_participant); this console is
+/// driving when that is its own robot participant (setOwnParticipant). While it is not,
+/// goals, drive commands, mode changes, camera tilts and cancels are not sent (the operator
+/// is told how to take control); Stop always is. It takes control by itself once when it
+/// connects to a robot that nobody drives, and gives it back (release_control) on quit or
+/// when it switches robots.
 
 #include <QObject>
 #include <QString>
 #include <QTimer>
 #include <deque>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "clickgo/console/clock_sync.hpp"
 #include "clickgo/console/drive_input.hpp"
 #include "clickgo/console/shown_frame.hpp"
 #include "clickgo/core/goal_check.hpp"
 #include "clickgo/core/projection.hpp"
+#include "clickgo/transport/heartbeat.hpp"
 #include "clickgo/transport/messages.hpp"
 
 namespace clickgo::console {
 
 enum class Mode { click, joystick };
 enum class LinkState { waiting, up, lost };
+/// @brief Who drives the connected robot, as its navigation status says.
+enum class ControlState {
+  unknown,   ///< no status of the robot yet (or this console's participant not known yet)
+  driving,   ///< this console is in control
+  watching,  ///< another console is in control
+  free,      ///< nobody is in control
+};
 
 /// @brief "click" / "joystick".
 const char* modeName(Mode m);
@@ -40,6 +56,10 @@ struct ViewModelOptions {
   double cursor_start_m = 1.5;           ///< where the floor cursor first appears (ahead)
   double cursor_turn_step_deg = 15.0;    ///< floor cursor heading step (Shift + Page Up / Down)
   double preferred_robot_wait_s = 2.0;   ///< how long to wait for the last robot used
+  /// A refusal in the robot's status is shown only if this console sent a command this
+  /// recently (the status goes to every console; the refusal may be another console's).
+  double refusal_own_window_s = 2.0;
+  double ignored_shown_s = 6.0;  ///< "Ignoring video from another program" stays this long
 };
 
 /// @brief The hover preview at one frame pixel.
@@ -117,6 +137,29 @@ class ConsoleViewModel : public QObject {
   const std::optional<Eigen::Vector2d>& floorCursor() const { return cursor_m_; }
   /// @brief Banner text over the video ("" when none).
   QString bannerText() const;
+
+  // ---- control ----
+  ControlState controlState() const;
+  /// @brief True while this console is in control (controlState() == driving).
+  bool driving() const { return controlState() == ControlState::driving; }
+  /// @brief The name of the console in control (empty when none).
+  QString controllerName() const { return QString::fromStdString(nav_.controller_id); }
+  /// @brief "You are driving", "Watching — NAME is driving", "Nobody is driving", or
+  /// "Waiting for the robot's status…".
+  QString controlText() const;
+  /// @brief The GUID prefix of this console's participant for the connected robot.
+  const QString& ownParticipant() const { return own_participant_; }
+  /// @brief Take control button / Ctrl+T: asks the robot for control.
+  void takeControl();
+  /// @brief Gives control back (release_control) if this console is in control; nothing
+  /// else is sent for this robot afterwards but Stop. Called on quit and on a robot switch.
+  void releaseControl();
+  /// @brief What the operator is told when a command is held back because this console is
+  /// not in control ("You are watching: press Take control to drive", ...).
+  QString notDrivingText() const;
+  /// @brief "Ignoring video from another program in robot webot_1's group" while such
+  /// samples were reported recently; empty otherwise.
+  QString ignoredText() const;
 
   // ---- geometry for the widgets ----
   /// @brief Projector of the shown frame (camera pose at its joints); nullopt without a
@@ -198,6 +241,10 @@ class ConsoleViewModel : public QObject {
   void onRobotAnnounced(const clickgo::transport::RobotAnnouncement& a);
   void onRobotGone(const QString& robot_id);
   void onConnected(const QString& robot_id);
+  /// @brief The bridge's robot participant for robot_id (ignored for another robot).
+  void setOwnParticipant(const QString& robot_id, const QString& participant_id);
+  /// @brief The bridge ignored samples of `topic` from another program in robot_id's group.
+  void onIgnoredSamples(const QString& topic, const QString& robot_id, quint64 total);
   /// @brief Shows a message to the operator (refusals, errors).
   void showNotice(const QString& text);
 
@@ -214,8 +261,16 @@ class ConsoleViewModel : public QObject {
  private:
   void postNotice(const QString& text) { showNotice(text); }
   void sendDrive(const DriveCommand& c);
-  void sendControl(transport::CmdControl::Command command, const std::string& mode = {},
+  /// @brief Emits the control command; anything but stop, take_control and
+  /// release_control only while driving (else posts notDrivingText()). @return true if sent.
+  bool sendControl(transport::CmdControl::Command command, const std::string& mode = {},
                    const core::JointValues& joints = {});
+  /// @brief False (and the operator told why) when this console is not in control.
+  bool mayDrive();
+  /// @brief The first time the link is up with a status saying nobody drives: take_control.
+  void autoTakeControl();
+  /// @brief Reacts to a change of controlState() (messages, held keys dropped).
+  void controlChanged(ControlState before);
   void enterJoystickFromInput();
   void updateDriveLimits();
   std::optional<double> defaultHeadingInShownFrame() const;
@@ -268,9 +323,16 @@ class ConsoleViewModel : public QObject {
   double cursor_turn_deg_ = 0.0;
   core::JointValues joints_cmd_;
 
+  QString own_participant_;
+  bool auto_take_decided_ = false;  ///< the take-control-by-itself decision was made
+  bool released_ = false;           ///< release_control sent: nothing more to send
+  bool gamepad_deadman_ = false;    ///< last deadman state seen (a notice per press)
+  double last_sent_s_ = -1e300;     ///< when this console last sent a command
+  std::map<QString, double> ignored_topics_;  ///< topic -> when last reported
+
   double last_heartbeat_s_ = -1.0;
   double first_seen_s_ = 0.0;
-  LinkSample link_;
+  transport::LinkSample link_;
   bool link_valid_ = false;
   LinkState last_link_state_ = LinkState::waiting;
   bool last_video_lost_ = false;

@@ -16,7 +16,8 @@ add_executable(test_console
 target_link_libraries(test_console PRIVATE clickgo_console_lib Qt5::Test GTest::gtest
   clickgo_warnings)
 target_compile_definitions(test_console PRIVATE
-  CLICKGO_TEST_RESOURCE_DIR="${CLICKGO_RESOURCE_DIR}")
+  CLICKGO_TEST_RESOURCE_DIR="${CLICKGO_RESOURCE_DIR}"
+  CLICKGO_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../..")
 gtest_discover_tests(test_console
   PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" LABELS console
   DISCOVERY_TIMEOUT 60)

@@ -1,7 +1,8 @@
 // The bridge believes only the robot: real Fast DDS participants on a private domain. P
 // announces the robot and publishes its streams; Q, another program in the same partition,
 // publishes video, navigation status and heartbeats that copy the console's stamps. None of
-// Q's samples reach the GUI, and the GUI is told about them; P's all do.
+// Q's samples reach the GUI, and the GUI is told about them; P's all do. With DDS Security
+// (scripts/dds-certs.sh) an announcement counts only with the robot's own certificate.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -11,11 +12,15 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <mutex>
 #include <thread>
 #include <vector>
 
 #include "clickgo/console/dds_bridge.hpp"
+#include "clickgo/console/robot_trust.hpp"
 #include "clickgo/transport/node.hpp"
 
 using namespace clickgo;
@@ -65,13 +70,14 @@ struct Publisher {
   std::atomic<std::uint64_t> seq{0};
 
   Publisher(int domain, const std::string& robot_id, const std::string& name,
-            std::uint64_t id_base_, double clock_shift)
+            std::uint64_t id_base_, double clock_shift, const std::string& security_dir = "")
       : node([&] {
           transport::NodeOptions o;
           o.domain_id = domain;
           o.robot_id = robot_id;
           o.participant_name = name;
           o.loopback_only = true;
+          o.security_dir = security_dir;
           return o;
         }()),
         id_base(id_base_),
@@ -269,4 +275,80 @@ TEST(BridgeTrust, ASecondAnnouncerOfTheSameRobotIsIgnoredAndWarnedAbout) {
   EXPECT_GE(got.reportsOf("video"), 1);
   EXPECT_EQ(got.errors.size(), 1u) << "warned once, not per announcement";
   bridge.stop();
+}
+
+TEST(BridgeTrust, WithSecurityTheRobotsOwnCertificateAnnouncesIt) {
+  if (std::system("command -v openssl > /dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "openssl not installed: cannot make test certificates";
+  }
+  const std::string robot_id = "sec" + std::to_string(::getpid());
+  const auto dir = std::filesystem::temp_directory_path() / ("clickgo_console_certs_" + robot_id);
+  const std::string cmd = std::string(CLICKGO_SOURCE_DIR) + "/scripts/dds-certs.sh " +
+                          dir.string() + " agent:" + robot_id + " agent:" + robot_id +
+                          "_other console:op1=" + robot_id + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const int domain = privateDomain(13);
+  {
+    // Another robot of the same CA says it is this one: it may announce (it is an agent),
+    // but its certificate names the other robot.
+    Publisher impostor(domain, robot_id + "_other", "robot-other", kRogueIds, 0.0,
+                       (dir / (robot_id + "_other")).string());
+    impostor.announce = impostor.node.createWriter<transport::RobotAnnouncement>();
+    transport::RobotAnnouncement a;
+    a.robot_id = robot_id;
+    impostor.announce->write(a);
+    Publisher robot(domain, robot_id, "robot-P", kRobotIds, 0.0, (dir / robot_id).string());
+    robot.announce = robot.node.createWriter<transport::RobotAnnouncement>();
+
+    // What subject a console sees for the robot (the form the CN parser must read).
+    std::mutex m;
+    std::string subject;
+    transport::NodeOptions o;
+    o.domain_id = domain;
+    o.loopback_only = true;
+    o.security_dir = (dir / "op1").string();
+    transport::Node look(o);
+    transport::ReaderCallbacks<transport::RobotAnnouncement> cb;
+    const std::string robot_participant = robot.node.participantId();
+    cb.on_sample = [&](const transport::RobotAnnouncement&, const transport::Sender& s) {
+      if (s.participant == robot_participant) {
+        std::lock_guard<std::mutex> lock(m);
+        subject = s.subject;
+      }
+    };
+    auto reader = look.createReader<transport::RobotAnnouncement>(cb);
+
+    BridgeOptions bo;
+    bo.domain_id = domain;
+    bo.robot_id = robot_id;
+    bo.loopback_only = true;
+    bo.security_dir = (dir / "op1").string();
+    DdsBridge::Threaded bridge(bo);
+    QObject ctx;
+    Received got;
+    got.attach(bridge.bridge(), &ctx);
+    bridge.start();
+    ASSERT_TRUE(spinUntil([&] { return !got.errors.empty(); }, 15.0)) << "no warning";
+    EXPECT_TRUE(got.errors.front().contains("without robot " + QString::fromStdString(robot_id) +
+                                            "'s certificate"))
+        << got.errors.front().toStdString();
+    EXPECT_TRUE(got.announced.empty()) << "the impostor's announcement was taken";
+    robot.announce->write(a);  // the robot itself
+    EXPECT_TRUE(spinUntil([&] { return !got.announced.empty(); }, 15.0))
+        << "the robot's announcement was not accepted with its own certificate";
+    const auto jpeg = smallJpeg();
+    for (std::uint64_t i = 1; i <= 20 && got.frames.empty(); ++i) {
+      robot.publish(i, jpeg);
+      spinUntil([] { return false; }, 0.1);
+    }
+    EXPECT_FALSE(got.frames.empty()) << "no video from the secured robot";
+    {
+      std::lock_guard<std::mutex> lock(m);
+      std::printf("[info] subject of the robot's participant as a console sees it: \"%s\"\n",
+                  subject.c_str());
+      EXPECT_EQ(subjectCommonName(subject), robot_id) << subject;
+    }
+    bridge.stop();
+  }
+  std::filesystem::remove_all(dir);
 }

@@ -19,9 +19,9 @@
 
 namespace clickgo::console {
 
-/// @brief The common name (CN) of a certificate subject, in either form: RFC 2253
-/// ("CN=webot_1,O=ClickGo", most specific first) or OpenSSL's one-line form
-/// ("/O=ClickGo/CN=webot_1"). Keys are case-insensitive, spaces around keys and values are
+/// @brief The common name (CN) of a certificate subject, in either form: OpenSSL's one-line
+/// form ("/O=ClickGo/CN=webot_1", what Fast DDS 2.9 puts in the identity token: measured in
+/// tests/console/test_bridge_trust.cpp) or RFC 2253 ("CN=webot_1,O=ClickGo"). Keys are case-insensitive, spaces around keys and values are
 /// dropped, backslash escapes (RFC 2253 "\,") are undone. nullopt when there is no CN, or
 /// more than one (no guessing which one counts).
 std::optional<std::string> subjectCommonName(const std::string& subject);

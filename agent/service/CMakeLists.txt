@@ -3,6 +3,9 @@ add_library(clickgo_agent_service STATIC
   src/agent_options.cpp
   src/agent_service.cpp
   src/agent_main.cpp
+  src/control_arbiter.cpp
+  src/inbox.cpp
+  src/refusal_log.cpp
   src/json_log.cpp
   src/validation.cpp)
 add_library(clickgo::agent_service ALIAS clickgo_agent_service)
@@ -10,8 +13,8 @@ target_include_directories(clickgo_agent_service
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(clickgo_agent_service
-  PUBLIC clickgo::core clickgo::transport
-  PRIVATE clickgo::sim clickgo::nav clickgo::safety CLI11::CLI11 nlohmann_json::nlohmann_json
+  PUBLIC clickgo::core clickgo::transport clickgo::safety
+  PRIVATE clickgo::sim clickgo::nav CLI11::CLI11 nlohmann_json::nlohmann_json
           spdlog::spdlog Threads::Threads ${OpenCV_LIBS} clickgo_warnings)
 target_compile_definitions(clickgo_agent_service PRIVATE
   CLICKGO_RESOURCE_DIR="${CLICKGO_RESOURCE_DIR}")

@@ -6,6 +6,7 @@ add_library(clickgo_core STATIC
   src/camera_rig.cpp
   src/projection.cpp
   src/goal_check.cpp
+  src/states.cpp
   src/yaml_reader.cpp
   src/robot_config.cpp)
 add_library(clickgo::core ALIAS clickgo_core)

@@ -2,6 +2,7 @@
 # generated types stay PRIVATE: the public headers only need clickgo::core.
 add_library(clickgo_transport STATIC
   src/convert.cpp
+  src/heartbeat.cpp
   src/log.cpp
   src/node.cpp
   src/qos.cpp

@@ -39,7 +39,7 @@ class AgentDds : public ::testing::Test {
     client_ = makeClient();
     ASSERT_TRUE(client_->waitForDescription(30.0, &description_)) << "no robot_description";
     ASSERT_GE(test::waitUntil([&] { return agent_->snapshot().link == "up"; }, 10.0), 0.0)
-        << "link never came up";
+        << "link never came up\n" << log_.str();
   }
 
   std::unique_ptr<ConsoleClient> makeClient(bool heartbeat = true) {
@@ -74,7 +74,7 @@ class AgentDds : public ::testing::Test {
                  std::uint64_t goal_id = 0, NavStatus* out = nullptr) {
     return client.waitForStatus(
         [&](const NavStatus& s) {
-          return s.state == state && (goal_id == 0 || s.goal_id == goal_id);
+          return core::navStateName(s.state) == state && (goal_id == 0 || s.goal_id == goal_id);
         },
         timeout_s, out);
   }
@@ -105,7 +105,7 @@ TEST_F(AgentDds, PublishesVideoDescriptionAndAnnouncement) {
   EXPECT_LT(*client_->rtt(), 0.5);
   NavStatus s;
   ASSERT_TRUE(waitState(*client_, "idle", 5.0, 0, &s));
-  EXPECT_EQ(s.mode, "click");
+  EXPECT_EQ(s.mode, core::ControlMode::click);
 }
 
 TEST_F(AgentDds, ClickOnAFloorMarkAndTheRobotArrives) {
@@ -204,15 +204,15 @@ TEST_F(AgentDds, DestroyingTheClientStopsTheRobotAndSuspendsTheGoalUntilResumed)
 }
 
 TEST_F(AgentDds, KillingAConsoleProcessStopsTheJoystickWithin500ms) {
-  // A separate console process drives; then the in-process client falls silent.
+  // The in-process client gives control up; a separate console process takes it and drives.
+  client_->sendControl(CmdControl::Command::release_control);
+  ASSERT_GE(test::waitUntil([&] { return agent_->snapshot().controller_id.empty(); }, 5.0), 0.0);
   test::Child console = test::spawn({CLICKGO_TEST_CONSOLE_BIN, std::to_string(options_.domain_id),
                                      options_.robot_id, "0.25", "0.0"});
   ASSERT_GT(console.pid, 0);
   ASSERT_GE(test::waitUntil([&] { return agent_->snapshot().commanded_v_mps > 0.1; }, 15.0), 0.0);
-  client_->setHeartbeat(false);
-  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  EXPECT_EQ(agent_->snapshot().controller_id, "test-console-process");
   ASSERT_EQ(agent_->snapshot().link, "up");
-  ASSERT_GT(agent_->snapshot().commanded_v_mps, 0.1);
   const double t0 = test::steadyNow();
   kill(console.pid, SIGKILL);
   const double stopped = test::waitUntil(
@@ -228,18 +228,15 @@ TEST_F(AgentDds, KillingAConsoleProcessStopsTheJoystickWithin500ms) {
 }
 
 TEST_F(AgentDds, KillingAConsoleProcessSuspendsTheGoalWithin500ms) {
-  // Heartbeats come from a console process; the goal from the in-process client, which
-  // falls silent once the process is up.
+  // A console process takes control and clicks ahead; the in-process client only watches.
+  client_->sendControl(CmdControl::Command::release_control);
+  ASSERT_GE(test::waitUntil([&] { return agent_->snapshot().controller_id.empty(); }, 5.0), 0.0);
   test::Child console = test::spawn(
-      {CLICKGO_TEST_CONSOLE_BIN, std::to_string(options_.domain_id), options_.robot_id});
+      {CLICKGO_TEST_CONSOLE_BIN, std::to_string(options_.domain_id), options_.robot_id, "click"});
   ASSERT_GT(console.pid, 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(2000));  // discovery
-  client_->setHeartbeat(false);
-  std::this_thread::sleep_for(std::chrono::milliseconds(600));
-  ASSERT_EQ(agent_->snapshot().link, "up") << "the console process keeps the link up";
-  const std::uint64_t id = clickOn(*client_, {2.0, 0.0}, 41);
-  ASSERT_TRUE(waitState(*client_, "navigating", 5.0, id));
+  ASSERT_TRUE(waitState(*client_, "navigating", 15.0)) << "the console process clicked";
   ASSERT_GE(test::waitUntil([&] { return agent_->snapshot().commanded_v_mps > 0.05; }, 10.0), 0.0);
+  EXPECT_EQ(agent_->snapshot().controller_id, "test-console-process");
   const double t0 = test::steadyNow();
   kill(console.pid, SIGKILL);
   const double suspended = test::waitUntil(
@@ -285,12 +282,15 @@ TEST_F(AgentDds, MalformedMessagesAreRefusedAndNeverActedOn) {
   v.v_mps = std::numeric_limits<double>::infinity();
   v.deadman = true;
   client_->sendVelocityRaw(v);
+  // The newest velocity command replaces one not yet taken: give the agent a cycle.
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
   v.v_mps = 99.0;
   v.seq = 2;
   client_->sendVelocityRaw(v);
   client_->sendControl(CmdControl::Command::set_mode, "fly");
   client_->sendControl(CmdControl::Command::set_joints, {}, {{"zoom", 3.0}});
-  ASSERT_GE(test::waitUntil([&] { return agent_->snapshot().goals_refused >= 8; }, 5.0), 0.0);
+  ASSERT_GE(test::waitUntil([&] { return agent_->snapshot().commands_refused >= 8; }, 5.0), 0.0);
+  EXPECT_EQ(agent_->snapshot().goals_refused, 4u);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const auto end = agent_->snapshot();
   EXPECT_EQ(end.nav_state, "idle");

@@ -61,22 +61,13 @@ TEST(LinkMonitor, LostAtOnceOnLivelinessOrUnmatch) {
   EXPECT_EQ(l.lostReason(), "console gone");
 }
 
-TEST(ClockOffsetEstimator, NtpFormula) {
-  ClockOffsetEstimator e;
-  EXPECT_FALSE(e.offset());
-  // Console clock is 10 s ahead; one-way latency 5 ms.
-  e.onOneWay(110.0, 100.005);
-  EXPECT_NEAR(*e.offset(), 9.995, 1e-9);
-  // t1 = 100 local send, t2 = 110.005 console receive, t3 = 110.006, t4 = 100.011
-  e.onEcho(100.0, 110.005, 110.006, 100.011);
-  EXPECT_NEAR(*e.offset(), 10.0, 1e-9);
-  EXPECT_NEAR(*e.rtt(), 0.010, 1e-9);
-  // A sample with a much longer round trip is not trusted over the good one.
-  e.onEcho(101.0, 111.2, 111.2, 101.4);
-  EXPECT_NEAR(*e.offset(), 10.0, 1e-9);
-  // Garbage is ignored.
-  e.onEcho(std::numeric_limits<double>::quiet_NaN(), 1, 2, 3);
-  EXPECT_NEAR(*e.offset(), 10.0, 1e-9);
+TEST(ReplayGuard, RefusesCommandsFromTheFuture) {
+  ReplayGuard g(0.5, 0.5);
+  // Sender clock 100 s ahead of ours: 0.4 s ahead passes, 0.6 s ahead does not, and the
+  // refused one leaves the sequence state as it was.
+  EXPECT_EQ(g.admit(110.4, 1, 10.0, 100.0), Admission::accepted);
+  EXPECT_EQ(g.admit(1e9, ~0ull, 10.0, 100.0), Admission::future);
+  EXPECT_EQ(g.admit(110.45, 2, 10.0, 100.0), Admission::accepted);
 }
 
 TEST(ReplayGuard, DropsCommandsFromBeforeTheReconnect) {

@@ -1,4 +1,5 @@
-// Supervisor: the arbitration rules on a ManualClock.
+// Supervisor: the arbitration rules on a ManualClock. The controller's link is a LinkMonitor
+// fed with heartbeats here (the agent's ControlArbiter keeps one per console).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,7 +16,7 @@ class SupervisorTest : public ::testing::Test {
   static constexpr double kConsoleOffset = 7.0;  // console clock - local wall clock
 
   SupervisorTest()
-      : clock_(0.0), wall_(kWallOffset), sup_(clock_, wall_, test::footprint(), makeConfig()) {}
+      : clock_(0.0), wall_(kWallOffset), sup_(clock_, test::footprint(), makeConfig()) {}
 
   static SafetyConfig makeConfig() {
     SafetyConfig c;
@@ -37,13 +38,14 @@ class SupervisorTest : public ::testing::Test {
         sup_.onScan(test::emptyScan(clock_.now_s()));
       }
       if (console_alive && ticks_ % 10 == 0) {
-        sup_.onHeartbeat(consoleNow());
+        link_.onHeartbeat(clock_.now_s());
       }
+      sup_.setLink(link_.update(clock_.now_s()));
     }
   }
 
-  Admission joystick(double v, double w, bool deadman = true) {
-    return sup_.onJoystick({consoleNow(), ++seq_, v, w, deadman});
+  void joystick(double v, double w, bool deadman = true) {
+    sup_.onJoystick({consoleNow(), ++seq_, v, w, deadman});
   }
 
   bool hasEvent(const std::vector<SafetyEvent>& events, SafetyEvent::Kind kind,
@@ -55,6 +57,7 @@ class SupervisorTest : public ::testing::Test {
   agent::ManualClock clock_;
   agent::ManualClock wall_;
   Supervisor sup_;
+  LinkMonitor link_{0.4};
   std::uint64_t seq_ = 0;
   long ticks_ = 0;
 };
@@ -62,10 +65,10 @@ class SupervisorTest : public ::testing::Test {
 TEST_F(SupervisorTest, NoMotionWithoutALink) {
   run(0.5, /*console_alive=*/false);
   EXPECT_EQ(sup_.link(), LinkState::never);
-  EXPECT_EQ(joystick(0.3, 0.0), Admission::no_link);
-  EXPECT_EQ(sup_.admitGoal(consoleNow()), Admission::no_link);
+  joystick(0.3, 0.0);  // ignored: nobody is in control with a live link
   const auto out = sup_.update(0.3, 0.0, true);
   EXPECT_EQ(out.v_mps, 0.0);
+  EXPECT_FALSE(out.from_joystick);
 }
 
 TEST_F(SupervisorTest, JoystickDrivesAndTheWatchdogStopsIt) {
@@ -74,7 +77,7 @@ TEST_F(SupervisorTest, JoystickDrivesAndTheWatchdogStopsIt) {
   auto events = sup_.takeEvents();
   SafetyOutput out;
   for (int i = 0; i < 20; ++i) {  // 1 s of commands at 20 Hz
-    ASSERT_EQ(joystick(0.3, 0.0), Admission::accepted);
+    joystick(0.3, 0.0);
     run(0.05);
     out = sup_.update(0.0, 0.0, false);
   }
@@ -148,7 +151,7 @@ TEST_F(SupervisorTest, JoystickInputCancelsTheClickGoal) {
     run(0.05);
     sup_.update(0.2, 0.0, true);
   }
-  ASSERT_EQ(joystick(0.0, 0.8), Admission::accepted);
+  joystick(0.0, 0.8);
   run(0.01);
   const auto out = sup_.update(0.2, 0.0, true);
   EXPECT_TRUE(out.cancel_goal);
@@ -187,7 +190,6 @@ TEST_F(SupervisorTest, LinkLossStopsWithinHalfASecondAndSuspendsTheGoal) {
   EXPECT_EQ(sup_.link(), LinkState::lost);
   EXPECT_EQ(out.stop_cause, "link_lost");
   const auto events = sup_.takeEvents();
-  EXPECT_TRUE(hasEvent(events, SafetyEvent::Kind::link, "lost"));
   EXPECT_TRUE(hasEvent(events, SafetyEvent::Kind::stop, "link_lost"));
 }
 
@@ -198,38 +200,11 @@ TEST_F(SupervisorTest, LivelinessLossStopsAtOnce) {
     run(0.05);
     sup_.update(0.0, 0.0, false);
   }
-  sup_.onLiveliness(false);
+  link_.onLiveliness(false, clock_.now_s());
+  sup_.setLink(link_.update(clock_.now_s()));
   const auto out = sup_.update(0.0, 0.0, false);
   EXPECT_EQ(out.v_mps, 0.0);
   EXPECT_EQ(sup_.link(), LinkState::lost);
-}
-
-TEST_F(SupervisorTest, CommandsFromBeforeAReconnectAreNeverReplayed) {
-  run(0.2);
-  const double queued_stamp = consoleNow();  // sent just as the link broke
-  run(1.0, /*console_alive=*/false);
-  sup_.update(0.0, 0.0, false);
-  ASSERT_EQ(sup_.link(), LinkState::lost);
-  run(0.1);  // the console is back
-  ASSERT_EQ(sup_.link(), LinkState::up);
-  // The command queued during the outage arrives now: dropped.
-  EXPECT_EQ(sup_.onJoystick({queued_stamp, 1000, 0.3, 0.0, true}), Admission::before_reconnect);
-  EXPECT_EQ(sup_.admitGoal(queued_stamp), Admission::before_reconnect);
-  EXPECT_EQ(sup_.admitControl(queued_stamp, 77), Admission::before_reconnect);
-  run(0.05);
-  EXPECT_EQ(sup_.update(0.0, 0.0, false).v_mps, 0.0);
-  // A fresh command is accepted.
-  EXPECT_EQ(joystick(0.3, 0.0), Admission::accepted);
-}
-
-TEST_F(SupervisorTest, StaleCommandsAreDroppedUsingTheClockOffset) {
-  run(1.0);
-  // Console 7 s ahead: one-way heartbeat stamps give the offset.
-  ASSERT_TRUE(sup_.clockOffset());
-  EXPECT_NEAR(*sup_.clockOffset(), kConsoleOffset, 1e-6);
-  EXPECT_EQ(sup_.onJoystick({consoleNow() - 0.6, 1, 0.3, 0.0, true}), Admission::stale);
-  EXPECT_EQ(sup_.onJoystick({consoleNow() - 0.1, 2, 0.3, 0.0, true}), Admission::accepted);
-  EXPECT_EQ(sup_.onJoystick({consoleNow() - 0.1, 2, 0.3, 0.0, true}), Admission::duplicate);
 }
 
 TEST_F(SupervisorTest, StaleLidarStopsWithAReason) {

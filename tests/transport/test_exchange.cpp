@@ -193,9 +193,11 @@ TEST_F(Exchange, Scan) {
 }
 
 TEST_F(Exchange, NavStatus) {
-  NavStatus a{7.5,  42,     "failed", "blocked by an obstacle", "unreachable", {1.0, 2.0, 0.5},
-              1.25, "click"};
+  NavStatus a{7.5,  42,   core::NavState::failed, "blocked by an obstacle", "unreachable",
+              {1.0, 2.0, 0.5}, 1.25, core::ControlMode::joystick, "op1@desk", "0123456789abcdef01234567"};
   const auto b = roundTrip(agent_, console_, a);
+  EXPECT_EQ(b.controller_id, a.controller_id);
+  EXPECT_EQ(b.controller_participant, a.controller_participant);
   EXPECT_DOUBLE_EQ(b.stamp_s, a.stamp_s);
   EXPECT_EQ(b.goal_id, a.goal_id);
   EXPECT_EQ(b.state, a.state);

@@ -127,8 +127,8 @@ TEST(Durability, CommandsAreNotReplayedButStatusIs) {
   auto goal_writer = console.createWriter<CmdGoal>();
   auto status_writer = agent.createWriter<NavStatus>();
   ASSERT_TRUE(goal_writer->write(CmdGoal{1.0, 1, 1, 10.0, 10.0, false, 0.0}));
-  ASSERT_TRUE(status_writer->write(NavStatus{1.0, 1, "navigating", "", "", {}, 2.0, "click"}));
-  ASSERT_TRUE(status_writer->write(NavStatus{2.0, 1, "arrived", "", "", {}, 0.0, "click"}));
+  ASSERT_TRUE(status_writer->write(NavStatus{1.0, 1, core::NavState::navigating, "", "", {}, 2.0, core::ControlMode::click}));
+  ASSERT_TRUE(status_writer->write(NavStatus{2.0, 1, core::NavState::arrived, "", "", {}, 0.0, core::ControlMode::click}));
   // Readers that join after the writes.
   Mailbox<CmdGoal> goals;
   Mailbox<NavStatus> statuses;
@@ -139,7 +139,7 @@ TEST(Durability, CommandsAreNotReplayedButStatusIs) {
   waitUntil([&] { return goals.count() > 0 || statuses.count() > 1; }, 0.5);
   EXPECT_EQ(goals.count(), 0u) << "a goal sent before the agent joined must not be replayed";
   ASSERT_EQ(statuses.count(), 1u) << "a late console gets the current state only";
-  EXPECT_EQ(statuses.samples().front().state, "arrived");
+  EXPECT_EQ(statuses.samples().front().state, core::NavState::arrived);
   // New goals do arrive.
   EXPECT_TRUE(writeUntilReceived(*goal_writer, CmdGoal{3.0, 2, 2, 5.0, 5.0, false, 0.0}, goals));
   EXPECT_EQ(goals.samples().front().goal_id, 2u);

@@ -17,26 +17,6 @@
 
 namespace clickgo::nav {
 
-const char* navStateName(NavState s) {
-  switch (s) {
-    case NavState::idle:
-      return "idle";
-    case NavState::navigating:
-      return "navigating";
-    case NavState::aligning:
-      return "aligning";
-    case NavState::arrived:
-      return "arrived";
-    case NavState::failed:
-      return "failed";
-    case NavState::cancelled:
-      return "cancelled";
-    case NavState::suspended:
-      return "suspended";
-  }
-  return "idle";
-}
-
 namespace {
 
 enum class Phase { reactive, approach };

@@ -4,18 +4,6 @@
 
 namespace clickgo::safety {
 
-const char* linkStateName(LinkState s) {
-  switch (s) {
-    case LinkState::never:
-      return "never";
-    case LinkState::up:
-      return "up";
-    case LinkState::lost:
-      return "lost";
-  }
-  return "never";
-}
-
 void LinkMonitor::onHeartbeat(double now_s) {
   last_heartbeat_s_ = now_s;
   if (state_ != LinkState::up) {
@@ -56,42 +44,6 @@ LinkState LinkMonitor::update(double now_s) {
   return state_;
 }
 
-void ClockOffsetEstimator::onOneWay(double sender_send_s, double local_receive_s) {
-  if (std::isfinite(sender_send_s) && std::isfinite(local_receive_s)) {
-    one_way_ = sender_send_s - local_receive_s;
-  }
-}
-
-void ClockOffsetEstimator::onEcho(double t1, double t2, double t3, double t4) {
-  if (!std::isfinite(t1) || !std::isfinite(t2) || !std::isfinite(t3) || !std::isfinite(t4) ||
-      t1 <= 0.0 || t4 < t1) {
-    return;
-  }
-  const double rtt = (t4 - t1) - (t3 - t2);
-  if (rtt < 0.0) {
-    return;
-  }
-  const double offset = ((t2 - t1) + (t3 - t4)) / 2.0;
-  // Prefer the sample with the shortest round trip; let it age so drift is followed.
-  if (!rtt_s_ || rtt <= *rtt_s_ * 1.5 + 1e-3) {
-    ntp_ = offset;
-    rtt_s_ = rtt;
-  }
-}
-
-std::optional<double> ClockOffsetEstimator::offset() const {
-  if (ntp_) {
-    return ntp_;
-  }
-  return one_way_;
-}
-
-void ClockOffsetEstimator::reset() {
-  one_way_.reset();
-  ntp_.reset();
-  rtt_s_.reset();
-}
-
 const char* admissionName(Admission a) {
   switch (a) {
     case Admission::accepted:
@@ -102,8 +54,8 @@ const char* admissionName(Admission a) {
       return "before_reconnect";
     case Admission::stale:
       return "stale";
-    case Admission::no_link:
-      return "no_link";
+    case Admission::future:
+      return "future";
   }
   return "accepted";
 }
@@ -125,6 +77,9 @@ Admission ReplayGuard::admit(double sender_stamp_s, std::uint64_t seq, double lo
     const double age = local_now_s - (sender_stamp_s - *offset_s);
     if (age > max_age_s_) {
       return Admission::stale;
+    }
+    if (-age > max_future_s_) {
+      return Admission::future;
     }
   }
   if (last_seq_ && seq <= *last_seq_ && sender_stamp_s <= last_stamp_s_) {

@@ -5,50 +5,14 @@
 
 namespace clickgo::safety {
 
-const char* controlModeName(ControlMode m) {
-  return m == ControlMode::joystick ? "joystick" : "click";
-}
-
-Supervisor::Supervisor(const agent::Clock& clock, const agent::Clock& wall,
-                       core::Polygon2D footprint_m, SafetyConfig config,
-                       const agent::Clock* sensor_clock)
+Supervisor::Supervisor(const agent::Clock& clock, core::Polygon2D footprint_m,
+                       SafetyConfig config, const agent::Clock* sensor_clock)
     : clock_(clock),
-      wall_(wall),
       sensor_(sensor_clock != nullptr ? *sensor_clock : clock),
       config_(config),
       governor_(std::move(footprint_m), config.governor),
       watchdog_(config.command_timeout_s),
-      lidar_(config.lidar_stale_s),
-      link_(config.link_timeout_s),
-      joystick_guard_(config.max_command_age_s),
-      goal_guard_(config.max_command_age_s),
-      control_guard_(config.max_command_age_s) {}
-
-void Supervisor::onHeartbeat(double sender_send_stamp_s) {
-  if (!std::isfinite(sender_send_stamp_s)) {
-    return;
-  }
-  const LinkState before = link_.state();
-  offset_.onOneWay(sender_send_stamp_s, wall_.now_s());
-  link_.onHeartbeat(clock_.now_s());
-  if (before != LinkState::up) {
-    joystick_guard_.onReconnect(sender_send_stamp_s);
-    goal_guard_.onReconnect(sender_send_stamp_s);
-    control_guard_.onReconnect(sender_send_stamp_s);
-  }
-}
-
-void Supervisor::onHeartbeatEcho(double t1, double t2, double t3, double t4) {
-  offset_.onEcho(t1, t2, t3, t4);
-}
-
-void Supervisor::onLiveliness(bool alive) {
-  link_.onLiveliness(alive, clock_.now_s());
-}
-
-void Supervisor::onHeartbeatMatched(int matched_writers) {
-  link_.onMatched(matched_writers, clock_.now_s());
-}
+      lidar_(config.lidar_stale_s) {}
 
 void Supervisor::onCommandDeadlineMissed() {
   if (joystick_) {
@@ -61,13 +25,9 @@ void Supervisor::onScan(const agent::LidarScan& scan) {
   governor_.setScan(scan);
 }
 
-Admission Supervisor::onJoystick(const JoystickInput& cmd) {
-  if (link_.update(clock_.now_s()) != LinkState::up) {
-    return Admission::no_link;
-  }
-  const Admission a = joystick_guard_.admit(cmd.stamp_s, cmd.seq, wall_.now_s(), offset_.offset());
-  if (a != Admission::accepted) {
-    return a;
+void Supervisor::onJoystick(const JoystickInput& cmd) {
+  if (link_ != LinkState::up) {
+    return;
   }
   JoystickInput c = cmd;
   if (!std::isfinite(c.v_mps) || !std::isfinite(c.w_radps)) {
@@ -87,22 +47,12 @@ Admission Supervisor::onJoystick(const JoystickInput& cmd) {
     takeover_pending_ = true;
     mode_ = ControlMode::joystick;
   }
-  return a;
 }
 
-Admission Supervisor::admitGoal(double sender_stamp_s) {
-  if (link_.update(clock_.now_s()) != LinkState::up) {
-    return Admission::no_link;
-  }
-  // Goal ids are not sequence numbers: only the stamps are checked.
-  return goal_guard_.admit(sender_stamp_s, ++goal_seq_, wall_.now_s(), offset_.offset());
-}
-
-Admission Supervisor::admitControl(double sender_stamp_s, std::uint64_t seq) {
-  if (link_.update(clock_.now_s()) != LinkState::up) {
-    return Admission::no_link;
-  }
-  return control_guard_.admit(sender_stamp_s, seq, wall_.now_s(), offset_.offset());
+void Supervisor::dropJoystick() {
+  joystick_.reset();
+  joystick_moving_ = false;
+  watchdog_.clear();
 }
 
 void Supervisor::operatorStop() {
@@ -128,27 +78,22 @@ void Supervisor::setCause(const std::string& cause) {
   cause_ = cause;
 }
 
-void Supervisor::updateLink(double now_s, SafetyOutput& out) {
-  const LinkState s = link_.update(now_s);
-  if (s != last_link_) {
-    if (s == LinkState::up) {
-      events_.push_back({SafetyEvent::Kind::link, "up"});
-    } else if (s == LinkState::lost) {
-      events_.push_back({SafetyEvent::Kind::link, "lost"});
-      out.suspend_goal = true;
+void Supervisor::updateLink(SafetyOutput& out) {
+  if (link_ != last_link_) {
+    if (link_ != LinkState::up) {
+      out.suspend_goal = link_ == LinkState::lost;
       joystick_.reset();
       joystick_moving_ = false;
       watchdog_.clear();
-      offset_.reset();
     }
-    last_link_ = s;
+    last_link_ = link_;
   }
 }
 
 SafetyOutput Supervisor::update(double nav_v_mps, double nav_w_radps, bool goal_active) {
   SafetyOutput out;
   const double now = clock_.now_s();
-  updateLink(now, out);
+  updateLink(out);
   out.suspend_goal = out.suspend_goal && goal_active;
 
   std::string cause;
@@ -162,8 +107,8 @@ SafetyOutput Supervisor::update(double nav_v_mps, double nav_w_radps, bool goal_
     joystick_.reset();
     joystick_moving_ = false;
   }
-  if (link_.state() != LinkState::up) {
-    cause = link_.state() == LinkState::lost ? "link_lost" : "";
+  if (link_ != LinkState::up) {
+    cause = link_ == LinkState::lost ? "link_lost" : "";
   } else if (joystick_live && joystick_moving_) {
     if (takeover_pending_ && goal_active) {
       out.cancel_goal = true;

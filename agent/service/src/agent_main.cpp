@@ -31,6 +31,9 @@ int runAgentMain(int argc, const char* const* argv) {
   } catch (const transport::TransportError& e) {
     std::cerr << "clickgo-agent: DDS error: " << e.what() << '\n';
     return 2;
+  } catch (const DuplicateRobotError& e) {
+    std::cerr << "clickgo-agent: " << e.what() << '\n';
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "clickgo-agent: " << e.what() << '\n';
     return 1;

@@ -18,10 +18,13 @@
 #include "clickgo/agent/clock.hpp"
 #include "clickgo/nav/controller.hpp"
 #include "clickgo/safety/supervisor.hpp"
+#include "clickgo/service/control_arbiter.hpp"
 #include "clickgo/service/validation.hpp"
 #include "clickgo/sim/simulator.hpp"
 #include "clickgo/transport/node.hpp"
+#include "inbox.hpp"
 #include "json_log.hpp"
+#include "refusal_log.hpp"
 
 namespace clickgo::service {
 namespace {
@@ -41,23 +44,7 @@ constexpr double kHeartbeatPeriodS = 0.1;  // 10 Hz (wall)
 constexpr double kTruthPeriodS = 1.0;      // sim_truth (sim time)
 constexpr double kMaxStepS = 0.05;         // a stalled loop never jumps further (wall)
 
-/// An input from a Fast DDS thread, stamped on arrival.
-struct Inbound {
-  struct Link {
-    enum class Kind { liveliness, matched, deadline } kind = Kind::deadline;
-    int value = 0;
-  };
-  std::variant<transport::CmdGoal, transport::CmdControl, transport::CmdVelocity,
-               transport::Heartbeat, Link>
-      message;
-  double received_steady_s = 0.0;
-  double received_wall_s = 0.0;
-};
-
-/// Refusal code of a command safety did not admit.
-std::string admissionCode(safety::Admission a) {
-  return a == safety::Admission::no_link ? "no_link" : "stale_command";
-}
+using detail::Inbound;
 
 sim::SimOptions simOptions(const AgentOptions& o) {
   sim::SimOptions s;
@@ -66,9 +53,6 @@ sim::SimOptions simOptions(const AgentOptions& o) {
   return s;
 }
 
-bool isGoalActive(nav::NavState s) {
-  return s == nav::NavState::navigating || s == nav::NavState::aligning;
-}
 
 }  // namespace
 
@@ -80,8 +64,9 @@ struct AgentService::Impl {
         world(sim::loadWorld(o.world_file)),
         simulator(world, robot, simOptions(o)),
         controller(simulator.clock(), robot, nav::ControllerConfig{navigatorConfig(o)}),
-        supervisor(steady, wall, robot.footprint_m, safetyConfig(robot), &simulator.clock()),
+        supervisor(steady, robot.footprint_m, safetyConfig(robot), &simulator.clock()),
         robot_id(o.robot_id.empty() ? robot.name : o.robot_id),
+        arbiter(steady, wall, robot_id),
         node(nodeOptions(o, robot_id)) {
     controller.setStateCallback([this](const nav::NavStatusInfo& s) { onNavState(s); });
     createEndpoints();
@@ -120,6 +105,7 @@ struct AgentService::Impl {
 
   // ----- setup -----
   void createEndpoints() {
+    self = node.participantId();
     robots_w = node.createWriter<transport::RobotAnnouncement>();
     video_w = node.createWriter<transport::VideoFrame>();
     description_w = node.createWriter<transport::RobotDescription>();
@@ -129,37 +115,14 @@ struct AgentService::Impl {
     path_w = node.createWriter<transport::Path>();
     heartbeat_w = node.createWriter<transport::Heartbeat>();
 
-    transport::ReaderCallbacks<transport::CmdGoal> goal_cb;
-    goal_cb.on_data = [this](const transport::CmdGoal& g) { post(g); };
-    goal_r = node.createReader<transport::CmdGoal>(goal_cb);
-
-    transport::ReaderCallbacks<transport::CmdControl> control_cb;
-    control_cb.on_data = [this](const transport::CmdControl& c) { post(c); };
-    control_r = node.createReader<transport::CmdControl>(control_cb);
-
-    transport::ReaderCallbacks<transport::CmdVelocity> vel_cb;
-    vel_cb.on_data = [this](const transport::CmdVelocity& c) { post(c); };
-    vel_cb.on_deadline_missed = [this] { post(Inbound::Link{Inbound::Link::Kind::deadline, 0}); };
-    vel_cb.on_liveliness = [this](bool alive) {
-      post(Inbound::Link{Inbound::Link::Kind::liveliness, alive ? 1 : 0});
-    };
+    goal_r = node.createReader<transport::CmdGoal>(commandCallbacks<transport::CmdGoal>());
+    control_r = node.createReader<transport::CmdControl>(commandCallbacks<transport::CmdControl>());
+    auto vel_cb = commandCallbacks<transport::CmdVelocity>();
+    vel_cb.on_deadline_missed = [this] { post(detail::DeadlineMissed{}, transport::Sender{}); };
     velocity_r = node.createReader<transport::CmdVelocity>(vel_cb);
+    heartbeat_r = node.createReader<transport::Heartbeat>(commandCallbacks<transport::Heartbeat>());
 
-    transport::ReaderCallbacks<transport::Heartbeat> hb_cb;
-    hb_cb.on_data = [this](const transport::Heartbeat& h) {
-      if (h.sender_id != robot_id) {
-        post(h);
-      }
-    };
-    hb_cb.on_matched = [this](int n) {
-      // Our own heartbeat writer may match our reader too, so only "no writer at all" is a
-      // sure sign that the console left; a killed console is caught by the heartbeat timeout.
-      if (n <= 0) {
-        post(Inbound::Link{Inbound::Link::Kind::matched, 0});
-      }
-    };
-    heartbeat_r = node.createReader<transport::Heartbeat>(hb_cb);
-
+    checkNoOtherAgent();
     transport::RobotDescription d;
     d.robot_id = robot_id;
     d.robot = robot;
@@ -176,17 +139,47 @@ struct AgentService::Impl {
     robots_w->write(a);
   }
 
+  /// Callbacks of a reader of console input: every sample, rejection and lost writer goes
+  /// to the inbox with the writing participant (our own heartbeats excepted).
   template <class M>
-  void post(M message) {
+  transport::ReaderCallbacks<M> commandCallbacks() {
+    transport::ReaderCallbacks<M> cb;
+    const char* topic = transport::topicName(transport::TopicOf<M>::id);
+    cb.on_sample = [this](const M& m, const transport::Sender& from) {
+      if (from.participant != self) {
+        post(m, from);
+      }
+    };
+    cb.on_rejected = [this, topic](const transport::Sender& from, const std::string& why) {
+      post(detail::Rejected{topic, why}, from);
+    };
+    cb.on_writer_gone = [this](const transport::Sender& from) {
+      if (from.participant != self) {
+        post(detail::WriterGone{}, from);
+      }
+    };
+    return cb;
+  }
+
+  template <class M>
+  void post(M message, const transport::Sender& from) {
     Inbound in;
     in.message = std::move(message);
+    in.from = from;
     in.received_steady_s = steady.now_s();
     in.received_wall_s = wall.now_s();
-    {
-      std::lock_guard<std::mutex> lock(inbox_mutex);
-      inbox.push_back(std::move(in));
+    inbox.post(std::move(in));
+  }
+
+  /// One agent per robot id: throws DuplicateRobotError when another participant already
+  /// announces this robot id (checked before this agent announces itself).
+  void checkNoOtherAgent() {
+    if (const auto other = findOtherAnnouncer(node, robot_id, options.duplicate_check_s)) {
+      const std::string who = other->subject.empty() ? other->participant : other->subject;
+      throw DuplicateRobotError("another agent already announces robot id '" + robot_id +
+                                "' on domain " + std::to_string(options.domain_id) +
+                                " (participant " + who + "); give this one another --robot-id");
     }
-    inbox_cv.notify_one();
   }
 
   // ----- threads -----
@@ -208,7 +201,7 @@ struct AgentService::Impl {
     if (!running.exchange(false)) {
       return;
     }
-    inbox_cv.notify_all();
+    inbox.notify();
     video_cv.notify_all();
     if (control_thread.joinable()) {
       control_thread.join();
@@ -245,9 +238,7 @@ struct AgentService::Impl {
       if (next_wake < steady.now_s()) {
         next_wake = steady.now_s();  // fell behind: do not try to catch up
       }
-      std::unique_lock<std::mutex> lock(inbox_mutex);
-      inbox_cv.wait_for(lock, std::chrono::duration<double>(next_wake - steady.now_s()),
-                        [this] { return !inbox.empty() || !running.load(); });
+      inbox.wait(next_wake - steady.now_s(), [this] { return !running.load(); });
     }
   }
 
@@ -271,26 +262,36 @@ struct AgentService::Impl {
   }
 
   bool drainInbox() {
-    std::deque<Inbound> items;
-    {
-      std::lock_guard<std::mutex> lock(inbox_mutex);
-      items.swap(inbox);
+    detail::Inbox::Batch batch = inbox.take();
+    for (const auto& o : batch.overflow) {
+      refuseCommand(o.topic, core::CommandRefusal::rate_limited,
+                    "more commands than the agent takes (" + std::to_string(o.count) + ")",
+                    o.from, 0, o.count);
+    }
+    if (batch.dropped_other > 0) {
+      refuseCommand("clickgo/*", core::CommandRefusal::rate_limited,
+                    "input from too many consoles at once", transport::Sender{}, 0,
+                    batch.dropped_other);
     }
     bool goal = false;
-    for (const auto& in : items) {
+    for (const auto& in : batch.items) {
       std::visit(
           [&](const auto& m) {
             using T = std::decay_t<decltype(m)>;
             if constexpr (std::is_same_v<T, transport::CmdGoal>) {
               goal = handleGoal(m, in) || goal;
             } else if constexpr (std::is_same_v<T, transport::CmdControl>) {
-              handleControl(m);
+              handleControl(m, in);
             } else if constexpr (std::is_same_v<T, transport::CmdVelocity>) {
-              handleVelocity(m);
+              handleVelocity(m, in);
             } else if constexpr (std::is_same_v<T, transport::Heartbeat>) {
-              handleHeartbeat(m, in);
+              arbiter.onHeartbeat(in.from, m);
+            } else if constexpr (std::is_same_v<T, detail::WriterGone>) {
+              arbiter.onWriterGone(in.from);
+            } else if constexpr (std::is_same_v<T, detail::DeadlineMissed>) {
+              supervisor.onCommandDeadlineMissed();
             } else {
-              handleLink(m);
+              refuseCommand(m.topic, core::CommandRefusal::invalid_message, m.why, in.from, 0);
             }
           },
           in.message);
@@ -298,33 +299,59 @@ struct AgentService::Impl {
     return goal;
   }
 
-  void refuse(const std::string& code, const std::string& reason, const char* what,
-              std::uint64_t goal_id) {
-    ++goals_refused;
+  /// Every refused command: the JSON event (goal_refused too for goals), the code in the
+  /// next nav_status. `count` > 1 reports that many refusals of one kind at once.
+  void refuseCommand(const char* topic, const std::string& code, const std::string& reason,
+                     const transport::Sender& from, std::uint64_t goal_id,
+                     std::uint64_t count = 1) {
+    commands_refused += count;
     last_refusal = code;
     pending_refusal = code;
     pending_refusal_reason = reason;
     status_dirty = true;
-    log.write(simulator.time_s(), "goal_refused",
-              {{"error", code}, {"message", reason}, {"command", what}, {"goal_id", goal_id}});
+    const bool is_goal = std::string_view(topic) == "clickgo/cmd_goal";
+    if (is_goal) {
+      goals_refused += count;
+    }
+    const std::string console = arbiter.nameOf(from);
+    const std::uint64_t repeated =
+        refusal_log.admit(from.participant + '|' + topic + '|' + code, steady.now_s(), count);
+    if (repeated == 0) {
+      return;  // said less than a second ago: counted, and reported with the next line
+    }
+    nlohmann::ordered_json fields{{"topic", topic}, {"error", code}, {"message", reason},
+                                  {"console", console}};
+    if (repeated > 1) {
+      fields["count"] = repeated;
+    }
+    log.write(simulator.time_s(), "command_refused", fields);
+    if (is_goal) {
+      log.write(simulator.time_s(), "goal_refused",
+                {{"error", code}, {"message", reason}, {"goal_id", goal_id}, {"console", console}});
+    }
+  }
+  void refuseCommand(const char* topic, core::CommandRefusal code, const std::string& reason,
+                     const transport::Sender& from, std::uint64_t goal_id,
+                     std::uint64_t count = 1) {
+    refuseCommand(topic, core::commandRefusalCode(code), reason, from, goal_id, count);
   }
 
   bool handleGoal(const transport::CmdGoal& g, const Inbound& in) {
+    const char* topic = "clickgo/cmd_goal";
     const Validation v = validateGoal(g);
     if (!v.ok) {
-      refuse(v.code, v.reason, "cmd_goal", g.goal_id);
+      refuseCommand(topic, v.code, v.reason, in.from, g.goal_id);
       return false;
     }
-    if (goal_ids.count(g.goal_id) != 0) {
-      refuse("unknown_goal", "goal id already used", "cmd_goal", g.goal_id);
+    if (const auto r = arbiter.admit(in.from, CommandStream::goal, g.stamp_s, 0)) {
+      refuseCommand(topic, *r, refusalWords(*r), in.from, g.goal_id);
       return false;
     }
-    const safety::Admission a = supervisor.admitGoal(g.stamp_s);
-    if (a != safety::Admission::accepted) {
-      refuse(admissionCode(a), safety::admissionName(a), "cmd_goal", g.goal_id);
+    if (!goal_ids.insert(g.goal_id)) {
+      refuseCommand(topic, core::CommandRefusal::duplicate, "goal id already used", in.from,
+                    g.goal_id);
       return false;
     }
-    goal_ids.insert(g.goal_id);
     nav::ClickGoal click;
     click.goal_id = g.goal_id;
     click.frame_id = g.frame_id;
@@ -334,7 +361,8 @@ struct AgentService::Impl {
     }
     const nav::GoalResult r = controller.submitClick(click);
     if (!r.accepted) {
-      refuse(std::string(core::refusalCode(r.refusal)), r.message, "cmd_goal", g.goal_id);
+      refuseCommand(topic, std::string(core::refusalCode(r.refusal)), r.message, in.from,
+                    g.goal_id);
       return false;
     }
     supervisor.setMode(safety::ControlMode::click);
@@ -345,26 +373,47 @@ struct AgentService::Impl {
     return true;
   }
 
-  void handleControl(const transport::CmdControl& c) {
+  void applyStop() {
+    supervisor.operatorStop();
+    if (core::isGoalPending(controller.status().state)) {
+      controller.cancel();
+    }
+    status_dirty = true;
+  }
+
+  void handleControl(const transport::CmdControl& c, const Inbound& in) {
+    using C = transport::CmdControl::Command;
+    const char* topic = "clickgo/cmd_control";
+    if (c.command == C::stop) {
+      applyStop();  // from anyone, at once: no check may delay a stop
+      return;
+    }
     const Validation v = validateControl(c, robot);
     if (!v.ok) {
-      refuse(v.code, v.reason, "cmd_control", 0);
+      refuseCommand(topic, v.code, v.reason, in.from, 0);
       return;
     }
-    const safety::Admission a = supervisor.admitControl(c.stamp_s, c.seq);
-    if (a != safety::Admission::accepted) {
-      refuse(admissionCode(a), safety::admissionName(a), "cmd_control", 0);
+    std::optional<core::CommandRefusal> r;
+    if (c.command == C::take_control) {
+      r = arbiter.takeControl(in.from);
+    } else if (c.command == C::release_control) {
+      r = arbiter.releaseControl(in.from);
+    } else {
+      r = arbiter.admit(in.from, CommandStream::control, c.stamp_s, c.seq);
+    }
+    if (r) {
+      std::string words = refusalWords(*r);
+      if (*r == core::CommandRefusal::in_control_elsewhere) {
+        words = arbiter.controllerName() + " is in control of the robot";
+      }
+      refuseCommand(topic, *r, words, in.from, 0);
       return;
     }
-    using C = transport::CmdControl::Command;
     switch (c.command) {
       case C::stop:
-        supervisor.operatorStop();
-        if (isGoalActive(controller.status().state) ||
-            controller.status().state == nav::NavState::suspended) {
-          controller.cancel();
-        }
-        break;
+      case C::take_control:
+      case C::release_control:
+        break;  // done above; the control change is picked up by applySafety
       case C::cancel:
         controller.cancel();
         break;
@@ -375,8 +424,7 @@ struct AgentService::Impl {
         }
         break;
       case C::set_mode:
-        supervisor.setMode(c.mode == "joystick" ? safety::ControlMode::joystick
-                                                : safety::ControlMode::click);
+        supervisor.setMode(core::parseControlMode(c.mode).value_or(core::ControlMode::click));
         break;
       case C::set_joints:
         simulator.commandJoints(robot.clampJoints(c.joints_deg));
@@ -385,44 +433,27 @@ struct AgentService::Impl {
     status_dirty = true;
   }
 
-  void handleVelocity(const transport::CmdVelocity& c) {
+  void handleVelocity(const transport::CmdVelocity& c, const Inbound& in) {
+    const char* topic = "clickgo/cmd_velocity";
+    const bool release = !c.deadman || (c.v_mps == 0.0 && c.w_radps == 0.0);
+    if (release && arbiter.inControl(in.from)) {
+      // A deadman release or a zero stick of the controller is never refused.
+      supervisor.onJoystick({c.stamp_s, c.seq, 0.0, 0.0, false});
+      return;
+    }
     const Validation v = validateVelocity(c);
     if (!v.ok) {
-      refuse(v.code, v.reason, "cmd_velocity", 0);
+      refuseCommand(topic, v.code, v.reason, in.from, 0);
+      return;
+    }
+    if (const auto r = arbiter.admit(in.from, CommandStream::velocity, c.stamp_s, c.seq)) {
+      refuseCommand(topic, *r, refusalWords(*r), in.from, 0);
       return;
     }
     const auto mode_before = supervisor.mode();
     supervisor.onJoystick({c.stamp_s, c.seq, c.v_mps, c.w_radps, c.deadman});
     if (supervisor.mode() != mode_before) {
       status_dirty = true;
-    }
-  }
-
-  void handleHeartbeat(const transport::Heartbeat& h, const Inbound& in) {
-    if (!std::isfinite(h.send_stamp_s)) {
-      return;
-    }
-    supervisor.onHeartbeat(h.send_stamp_s);
-    if (h.echo_seq > 0 && h.echo_seq <= heartbeat_seq) {
-      supervisor.onHeartbeatEcho(h.echo_send_stamp_s, h.echo_receive_stamp_s, h.send_stamp_s,
-                                 in.received_wall_s);
-    }
-    peer_seq = h.seq;
-    peer_send_s = h.send_stamp_s;
-    peer_received_wall_s = in.received_wall_s;
-  }
-
-  void handleLink(const Inbound::Link& l) {
-    switch (l.kind) {
-      case Inbound::Link::Kind::liveliness:
-        supervisor.onLiveliness(l.value != 0);
-        break;
-      case Inbound::Link::Kind::matched:
-        supervisor.onHeartbeatMatched(l.value);
-        break;
-      case Inbound::Link::Kind::deadline:
-        supervisor.onCommandDeadlineMissed();
-        break;
     }
   }
 
@@ -477,10 +508,32 @@ struct AgentService::Impl {
     }
   }
 
+  /// Who is in control and the controller's link, before safety decides.
+  void updateControl() {
+    supervisor.setLink(arbiter.update());
+    const std::string holder = arbiter.controllerParticipant();
+    if (holder != last_holder) {
+      supervisor.dropJoystick();  // the previous controller's stick drives no more
+      if (holder.empty() && core::isGoalDriving(controller.status().state)) {
+        controller.suspend("control released");
+      }
+      log.write(simulator.time_s(), "control",
+                {{"controller", arbiter.controllerName()}, {"participant", holder}});
+      last_holder = holder;
+      status_dirty = true;
+    }
+    for (const auto& e : arbiter.takeEvents()) {
+      log.write(simulator.time_s(), "link",
+                {{"state", core::linkStateName(e.state)}, {"console", e.console}});
+      status_dirty = true;
+    }
+  }
+
   void applySafety() {
+    updateControl();
     const nav::NavStatusInfo st = controller.status();
     const safety::SafetyOutput out =
-        supervisor.update(nav_cmd.v_mps, nav_cmd.w_radps, isGoalActive(st.state));
+        supervisor.update(nav_cmd.v_mps, nav_cmd.w_radps, core::isGoalDriving(st.state));
     if (out.cancel_goal) {
       controller.cancel();
       nav_cmd = {};
@@ -503,11 +556,7 @@ struct AgentService::Impl {
       waiting_first_motion = false;
     }
     for (const auto& e : supervisor.takeEvents()) {
-      if (e.kind == safety::SafetyEvent::Kind::link) {
-        log.write(simulator.time_s(), "link", {{"state", e.value}});
-      } else {
-        log.write(simulator.time_s(), "stop", {{"cause", e.value}});
-      }
+      log.write(simulator.time_s(), "stop", {{"cause", e.value}});
       status_dirty = true;
     }
   }
@@ -528,7 +577,7 @@ struct AgentService::Impl {
   void publishPeriodic(double t) {
     const double now_wall = steady.now_s();
     const nav::NavStatusInfo st = controller.status();
-    const std::string mode = safety::controlModeName(supervisor.mode());
+    const core::ControlMode mode = supervisor.mode();
     if (st.state != last_status.state || st.goal_id != last_status.goal_id ||
         st.reason != last_status.reason || mode != last_mode) {
       status_dirty = true;
@@ -537,7 +586,7 @@ struct AgentService::Impl {
       transport::NavStatus s;
       s.stamp_s = wall.now_s();
       s.goal_id = st.goal_id;
-      s.state = nav::navStateName(st.state);
+      s.state = st.state;
       s.reason = st.reason;
       if (!pending_refusal.empty()) {
         s.refusal = pending_refusal;
@@ -548,6 +597,8 @@ struct AgentService::Impl {
       s.goal = st.goal_odom;
       s.distance_left_m = st.distance_left_m;
       s.mode = mode;
+      s.controller_id = arbiter.controllerName();
+      s.controller_participant = arbiter.controllerParticipant();
       status_w->write(s);
       pending_refusal.clear();
       status_dirty = false;
@@ -572,14 +623,9 @@ struct AgentService::Impl {
       next_path_s = now_wall + kPathPeriodS;
     }
     if (now_wall >= next_heartbeat_s) {
-      transport::Heartbeat h;
-      h.sender_id = robot_id;
-      h.seq = ++heartbeat_seq;
-      h.send_stamp_s = wall.now_s();
-      h.echo_seq = peer_seq;
-      h.echo_send_stamp_s = peer_send_s;
-      h.echo_receive_stamp_s = peer_received_wall_s;
-      heartbeat_w->write(h);
+      for (const auto& h : arbiter.heartbeats()) {
+        heartbeat_w->write(h);  // one per console, each echoing that console's last one
+      }
       next_heartbeat_s = now_wall + kHeartbeatPeriodS;
     }
     if (t >= next_truth_s) {
@@ -629,7 +675,10 @@ struct AgentService::Impl {
     const auto st = controller.status();
     s.nav_state = nav::navStateName(st.state);
     s.goal_id = st.goal_id;
-    s.link = safety::linkStateName(supervisor.link());
+    s.link = core::linkStateName(supervisor.link());
+    s.controller_id = arbiter.controllerName();
+    s.consoles = arbiter.consoles();
+    s.commands_refused = commands_refused;
     s.stop_cause = stop_cause;
     s.mode = safety::controlModeName(supervisor.mode());
     s.frames_published = frames_published.load();
@@ -653,7 +702,9 @@ struct AgentService::Impl {
   nav::Controller controller;
   safety::Supervisor supervisor;
   std::string robot_id;
+  ControlArbiter arbiter;
   transport::Node node;
+  std::string self;  ///< our participant id
   std::unique_ptr<transport::Writer<transport::RobotAnnouncement>> robots_w;
   std::unique_ptr<transport::Writer<transport::VideoFrame>> video_w;
   std::unique_ptr<transport::Writer<transport::RobotDescription>> description_w;
@@ -668,9 +719,7 @@ struct AgentService::Impl {
   std::unique_ptr<transport::Reader<transport::Heartbeat>> heartbeat_r;
 
   std::mutex mutex;  ///< simulator, controller, supervisor and the state below
-  std::mutex inbox_mutex;
-  std::condition_variable inbox_cv;
-  std::deque<Inbound> inbox;
+  detail::Inbox inbox;
   std::mutex video_mutex;
   std::condition_variable video_cv;
   std::optional<std::pair<transport::VideoFrame, cv::Mat>> video_pending;
@@ -686,14 +735,14 @@ struct AgentService::Impl {
   double next_status_s = 0.0, next_path_s = 0.0, next_heartbeat_s = 0.0;
   bool status_dirty = true;
   nav::NavStatusInfo last_status;
-  std::string last_mode;
+  core::ControlMode last_mode = core::ControlMode::click;
+  std::string last_holder;  ///< participant in control at the last cycle
   std::size_t last_path_size = 0;
   core::Pose2D last_path_end;
   std::string pending_refusal, pending_refusal_reason, last_refusal;
-  std::uint64_t goals_refused = 0;
-  std::set<std::uint64_t> goal_ids;
-  std::uint64_t heartbeat_seq = 0, peer_seq = 0;
-  double peer_send_s = 0.0, peer_received_wall_s = 0.0;
+  std::uint64_t goals_refused = 0, commands_refused = 0;
+  detail::RecentIds goal_ids;
+  detail::RefusalLog refusal_log;
   double last_goal_received_s = 0.0, first_motion_after_goal_s = 0.0;
   bool waiting_first_motion = false;
   std::atomic<std::uint64_t> frames_published{0}, jpeg_bytes_total{0};

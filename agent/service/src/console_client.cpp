@@ -19,7 +19,8 @@ double ConsoleClient::wallNow() {
   return transport::wireNow_s();
 }
 
-ConsoleClient::ConsoleClient(const ConsoleClientOptions& options) : options_(options) {
+ConsoleClient::ConsoleClient(const ConsoleClientOptions& options)
+    : options_(options), exchange_(options.client_id) {
   transport::NodeOptions n;
   n.domain_id = options.domain_id;
   n.robot_id = options.robot_id;
@@ -66,25 +67,25 @@ ConsoleClient::ConsoleClient(const ConsoleClientOptions& options) : options_(opt
   status_r_ = node_->createReader<transport::NavStatus>(status_cb);
 
   transport::ReaderCallbacks<transport::Heartbeat> hb_cb;
-  hb_cb.on_data = [this](const transport::Heartbeat& h) {
-    if (h.sender_id == options_.client_id) {
-      return;
-    }
+  hb_cb.on_sample = [this](const transport::Heartbeat& h, const transport::Sender& from) {
     const double t4 = wallNow();
     std::lock_guard<std::mutex> lock(mutex_);
-    if (h.echo_seq > 0 && h.echo_seq <= heartbeat_seq_) {
-      rtt_s_ = (t4 - h.echo_send_stamp_s) - (h.send_stamp_s - h.echo_receive_stamp_s);
+    if (robot_participant_.empty() || from.participant != robot_participant_) {
+      return;  // only the participant that announces the robot is the robot
     }
-    peer_seq_ = h.seq;
-    peer_send_s_ = h.send_stamp_s;
-    peer_received_s_ = t4;
+    exchange_.onReceive(h, t4);
+    robot_heard_ = true;
   };
   heartbeat_r_ = node_->createReader<transport::Heartbeat>(hb_cb);
 
   // The robots topic lives in the default partition (the node handles that).
   transport::ReaderCallbacks<transport::RobotAnnouncement> robots_cb;
-  robots_cb.on_data = [this](const transport::RobotAnnouncement& a) {
+  robots_cb.on_sample = [this](const transport::RobotAnnouncement& a,
+                               const transport::Sender& from) {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (a.robot_id == options_.robot_id && robot_participant_.empty()) {
+      robot_participant_ = from.participant;
+    }
     announced_.insert(a.robot_id);
     gone_.erase(a.robot_id);
     cv_.notify_all();
@@ -121,16 +122,18 @@ void ConsoleClient::heartbeatLoop() {
   while (running_.load()) {
     if (heartbeat_on_.load()) {
       transport::Heartbeat h;
-      h.sender_id = options_.client_id;
+      bool take = false;
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        h.seq = ++heartbeat_seq_;
-        h.echo_seq = peer_seq_;
-        h.echo_send_stamp_s = peer_send_s_;
-        h.echo_receive_stamp_s = peer_received_s_;
+        h = exchange_.makeHeartbeat(wallNow());
+        // Like a console: take control once, when the robot is first heard.
+        take = options_.take_control && robot_heard_ && !took_control_;
+        took_control_ = took_control_ || take;
       }
-      h.send_stamp_s = wallNow();
       heartbeat_w_->write(h);
+      if (take) {
+        sendControl(transport::CmdControl::Command::take_control);
+      }
     }
     next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
         seconds(options_.heartbeat_period_s));
@@ -196,7 +199,19 @@ bool ConsoleClient::robotGone(const std::string& robot_id) const {
 
 std::optional<double> ConsoleClient::rtt() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return rtt_s_;
+  if (!exchange_.sync().valid()) {
+    return std::nullopt;
+  }
+  return exchange_.sync().rttS();
+}
+
+std::string ConsoleClient::participantId() const {
+  return node_->participantId();
+}
+
+bool ConsoleClient::inControl() const {
+  const auto s = latestStatus();
+  return s && s->controller_participant == node_->participantId();
 }
 
 VideoStats ConsoleClient::videoStats() const {

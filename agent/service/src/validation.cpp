@@ -39,6 +39,8 @@ Validation validateControl(const transport::CmdControl& cmd, const core::RobotCo
     case C::stop:
     case C::cancel:
     case C::resume:
+    case C::take_control:
+    case C::release_control:
       return {};
     case C::set_mode:
       if (cmd.mode == "click" || cmd.mode == "joystick") {

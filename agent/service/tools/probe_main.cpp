@@ -252,7 +252,7 @@ void phaseInProcess(const std::string& robot, const std::string& world, int tria
     client.sendGoal(goal, frame.frame_id, px->u, px->v);
     if (client.waitForStatus(
             [&](const clickgo::transport::NavStatus& s) {
-              return s.goal_id == goal && s.state == "navigating";
+              return s.goal_id == goal && s.state == clickgo::core::NavState::navigating;
             },
             5.0)) {
       click_to_status.push_back(steadyNow() - sent);
@@ -341,7 +341,8 @@ void phaseAccuracy(const std::string& robot, const std::string& world_file, int 
     clickgo::transport::NavStatus end;
     const bool ended = client.waitForStatus(
         [&](const clickgo::transport::NavStatus& s) {
-          return s.goal_id == goal && (s.state == "arrived" || s.state == "failed");
+          return s.goal_id == goal && (s.state == clickgo::core::NavState::arrived ||
+                                       s.state == clickgo::core::NavState::failed);
         },
         1.5 * world.timeout_s / realtime_factor + 10.0, &end);
     const auto snap = agent.snapshot();
@@ -349,9 +350,9 @@ void phaseAccuracy(const std::string& robot, const std::string& world_file, int 
     if (snap.collided) {
       ++collided;
     }
-    if (!ended || end.state != "arrived") {
+    if (!ended || end.state != clickgo::core::NavState::arrived) {
       ++failed;
-      std::fprintf(stderr, "probe: trial %d: %s %s\n", i + 1, ended ? end.state.c_str() : "timeout",
+      std::fprintf(stderr, "probe: trial %d: %s %s\n", i + 1, ended ? clickgo::core::navStateName(end.state) : "timeout",
                    end.reason.c_str());
       continue;
     }

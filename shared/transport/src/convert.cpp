@@ -11,6 +11,48 @@ namespace clickgo::transport::detail {
 namespace {
 
 namespace m = ::clickgo::msg;
+template <std::size_t N>
+using Fixed = eprosima::fastrtps::fixed_string<N>;
+
+/// The longest prefix of s of at most max_bytes that does not end inside a UTF-8 character.
+std::string utf8Prefix(const std::string& s, std::size_t max_bytes) {
+  if (s.size() <= max_bytes) {
+    return s;
+  }
+  std::size_t n = max_bytes;
+  while (n > 0 && (static_cast<unsigned char>(s[n]) & 0xC0) == 0x80) {
+    --n;  // s[n] continues a character: cut before that character starts
+  }
+  return s.substr(0, n);
+}
+
+/// Bounded strings of the IDL: a longer text is cut at a character boundary on sending
+/// (Fast DDS itself cuts a longer incoming string at the bound).
+template <std::size_t N>
+void setText(Fixed<N>& out, const std::string& in) {
+  out = utf8Prefix(in, N);
+}
+template <std::size_t N>
+std::string text(const Fixed<N>& in) {
+  return in.to_string();
+}
+template <std::size_t N>
+std::vector<Fixed<N>> texts(const std::vector<std::string>& in) {
+  std::vector<Fixed<N>> out(in.size());
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    setText(out[i], in[i]);
+  }
+  return out;
+}
+template <std::size_t N>
+std::vector<std::string> texts(const std::vector<Fixed<N>>& in) {
+  std::vector<std::string> out;
+  out.reserve(in.size());
+  for (const auto& s : in) {
+    out.push_back(s.to_string());
+  }
+  return out;
+}
 
 m::Pose2D toIdl(const core::Pose2D& p) {
   m::Pose2D out;
@@ -29,7 +71,7 @@ std::vector<m::JointValue> toIdl(const core::JointValues& joints) {
   out.reserve(joints.size());
   for (const auto& [name, value] : joints) {
     m::JointValue j;
-    j.name(name);
+    setText(j.name(), name);
     j.value_deg(value);
     out.push_back(std::move(j));
   }
@@ -39,7 +81,7 @@ std::vector<m::JointValue> toIdl(const core::JointValues& joints) {
 core::JointValues fromIdl(const std::vector<m::JointValue>& joints) {
   core::JointValues out;
   for (const auto& j : joints) {
-    out[j.name()] = j.value_deg();
+    out[text(j.name())] = j.value_deg();
   }
   return out;
 }
@@ -58,13 +100,17 @@ class LimitCheck {
     }
     return *this;
   }
-  LimitCheck& text(const char* field, const std::string& s) {
-    return size(field, s.size(), Limits::kMaxStringBytes);
+  LimitCheck& joints(const char* field, const std::vector<m::JointValue>& joints,
+                     std::size_t max_joints) {
+    return size(field, joints.size(), max_joints);
   }
-  LimitCheck& joints(const char* field, const std::vector<m::JointValue>& joints) {
-    size(field, joints.size(), Limits::kMaxListItems);
-    for (const auto& j : joints) {
-      text(field, j.name());
+  /// A word of the contract that must parse ("navigating", "click").
+  LimitCheck& word(const char* field, const std::string& s, bool known) {
+    if (ok_ && !known) {
+      ok_ = false;
+      if (why_ != nullptr) {
+        *why_ = std::string(field) + " '" + s + "' is not one of its words";
+      }
     }
     return *this;
   }
@@ -80,29 +126,22 @@ class LimitCheck {
 // --- clickgo/robots -------------------------------------------------------------------------
 
 void toIdl(const RobotAnnouncement& in, m::RobotAnnouncement* out) {
-  out->robot_id(in.robot_id);
-  out->name(in.name);
-  out->model(in.model);
-  out->capabilities(in.capabilities);
+  setText(out->robot_id(), in.robot_id);
+  setText(out->name(), in.name);
+  setText(out->model(), in.model);
+  out->capabilities(texts<Limits::kWordBytes>(in.capabilities));
 }
 
 void fromIdl(const m::RobotAnnouncement& in, RobotAnnouncement* out) {
-  out->robot_id = in.robot_id();
-  out->name = in.name();
-  out->model = in.model();
-  out->capabilities = in.capabilities();
+  out->robot_id = text(in.robot_id());
+  out->name = text(in.name());
+  out->model = text(in.model());
+  out->capabilities = texts(in.capabilities());
 }
 
 bool withinLimits(const m::RobotAnnouncement& in, std::string* why) {
   LimitCheck c(why);
-  c.size("robot_id", in.robot_id().size(), Limits::kMaxRobotIdBytes)
-      .text("name", in.name())
-      .text("model", in.model())
-      .size("capabilities", in.capabilities().size(), Limits::kMaxListItems);
-  for (const auto& s : in.capabilities()) {
-    c.text("capabilities", s);
-  }
-  return c.ok();
+  return c.size("capabilities", in.capabilities().size(), Limits::kMaxCapabilities).ok();
 }
 
 // --- clickgo/video --------------------------------------------------------------------------
@@ -130,7 +169,7 @@ void fromIdl(const m::VideoFrame& in, VideoFrame* out) {
 bool withinLimits(const m::VideoFrame& in, std::string* why) {
   return LimitCheck(why)
       .size("jpeg", in.jpeg().size(), Limits::kMaxJpegBytes)
-      .joints("joints_deg", in.joints_deg())
+      .joints("joints_deg", in.joints_deg(), Limits::kMaxJoints)
       .ok();
 }
 
@@ -138,8 +177,8 @@ bool withinLimits(const m::VideoFrame& in, std::string* why) {
 
 void toIdl(const RobotDescription& in, m::RobotDescription* out) {
   const core::RobotConfig& r = in.robot;
-  out->robot_id(in.robot_id);
-  out->name(r.name);
+  setText(out->robot_id(), in.robot_id);
+  setText(out->name(), r.name);
   std::vector<m::Point2D> footprint;
   footprint.reserve(r.footprint_m.size());
   for (const auto& v : r.footprint_m) {
@@ -153,7 +192,7 @@ void toIdl(const RobotDescription& in, m::RobotDescription* out) {
   out->max_turn_rate_dps(r.max_turn_rate_dps);
   out->max_accel_mps2(r.max_accel_mps2);
   m::CameraIntrinsics cam;
-  cam.camera_name(r.camera.camera_name);
+  setText(cam.camera_name(), r.camera.camera_name);
   cam.width_px(r.camera.width_px);
   cam.height_px(r.camera.height_px);
   cam.fx(r.camera.fx);
@@ -167,7 +206,7 @@ void toIdl(const RobotDescription& in, m::RobotDescription* out) {
   for (const auto& row : r.chain) {
     m::DhRow d;
     d.has_joint(row.joint.has_value());
-    d.joint(row.joint.value_or(""));
+    setText(d.joint(), row.joint.value_or(""));
     d.theta_deg(row.theta_deg);
     d.d_m(row.d_m);
     d.a_m(row.a_m);
@@ -175,12 +214,13 @@ void toIdl(const RobotDescription& in, m::RobotDescription* out) {
     chain.push_back(std::move(d));
   }
   out->chain(std::move(chain));
-  out->optical_axes(std::vector<std::string>(r.optical_axes.begin(), r.optical_axes.end()));
+  out->optical_axes(texts<Limits::kAxisBytes>(
+      std::vector<std::string>(r.optical_axes.begin(), r.optical_axes.end())));
   out->joints_deg(toIdl(r.joints_deg));
   std::vector<m::JointLimit> limits;
   for (const auto& [name, range] : r.joint_limits_deg) {
     m::JointLimit l;
-    l.name(name);
+    setText(l.name(), name);
     l.min_deg(range.first);
     l.max_deg(range.second);
     limits.push_back(std::move(l));
@@ -199,8 +239,8 @@ void toIdl(const RobotDescription& in, m::RobotDescription* out) {
 
 void fromIdl(const m::RobotDescription& in, RobotDescription* out) {
   core::RobotConfig& r = out->robot;
-  out->robot_id = in.robot_id();
-  r.name = in.name();
+  out->robot_id = text(in.robot_id());
+  r.name = text(in.name());
   r.footprint_m.clear();
   for (const auto& p : in.footprint_m()) {
     r.footprint_m.emplace_back(p.x_m(), p.y_m());
@@ -210,7 +250,7 @@ void fromIdl(const m::RobotDescription& in, RobotDescription* out) {
   r.max_accel_mps2 = in.max_accel_mps2();
   r.calibration_file.clear();
   const m::CameraIntrinsics& cam = in.camera();
-  r.camera.camera_name = cam.camera_name();
+  r.camera.camera_name = text(cam.camera_name());
   r.camera.width_px = cam.width_px();
   r.camera.height_px = cam.height_px();
   r.camera.fx = cam.fx();
@@ -222,7 +262,7 @@ void fromIdl(const m::RobotDescription& in, RobotDescription* out) {
   for (const auto& d : in.chain()) {
     core::DhRow row;
     if (d.has_joint()) {
-      row.joint = d.joint();
+      row.joint = text(d.joint());
     }
     row.theta_deg = d.theta_deg();
     row.d_m = d.d_m();
@@ -233,12 +273,12 @@ void fromIdl(const m::RobotDescription& in, RobotDescription* out) {
   // Missing entries stay empty (and are refused by core::opticalRotation on use).
   r.optical_axes = {};
   for (std::size_t i = 0; i < r.optical_axes.size() && i < in.optical_axes().size(); ++i) {
-    r.optical_axes[i] = in.optical_axes()[i];
+    r.optical_axes[i] = text(in.optical_axes()[i]);
   }
   r.joints_deg = fromIdl(in.joints_deg());
   r.joint_limits_deg.clear();
   for (const auto& l : in.joint_limits_deg()) {
-    r.joint_limits_deg[l.name()] = {l.min_deg(), l.max_deg()};
+    r.joint_limits_deg[text(l.name())] = {l.min_deg(), l.max_deg()};
   }
   r.max_range_m = in.max_range_m();
   const m::LidarConfig& lidar = in.lidar();
@@ -252,24 +292,11 @@ void fromIdl(const m::RobotDescription& in, RobotDescription* out) {
 
 bool withinLimits(const m::RobotDescription& in, std::string* why) {
   LimitCheck c(why);
-  c.text("robot_id", in.robot_id())
-      .text("name", in.name())
-      .size("footprint_m", in.footprint_m().size(), Limits::kMaxFootprintVertices)
-      .text("camera.camera_name", in.camera().camera_name())
+  c.size("footprint_m", in.footprint_m().size(), Limits::kMaxFootprintVertices)
       .size("chain", in.chain().size(), Limits::kMaxDescriptionItems)
-      .size("joints_deg", in.joints_deg().size(), Limits::kMaxDescriptionItems)
-      .joints("joints_deg", in.joints_deg())
+      .joints("joints_deg", in.joints_deg(), Limits::kMaxDescriptionItems)
       .size("joint_limits_deg", in.joint_limits_deg().size(), Limits::kMaxDescriptionItems)
       .size("optical_axes", in.optical_axes().size(), 3);
-  for (const auto& d : in.chain()) {
-    c.text("chain.joint", d.joint());
-  }
-  for (const auto& a : in.optical_axes()) {
-    c.text("optical_axes", a);
-  }
-  for (const auto& l : in.joint_limits_deg()) {
-    c.text("joint_limits_deg", l.name());
-  }
   return c.ok();
 }
 
@@ -323,31 +350,34 @@ bool withinLimits(const m::Scan& in, std::string* why) {
 void toIdl(const NavStatus& in, m::NavStatus* out) {
   out->stamp_s(in.stamp_s);
   out->goal_id(in.goal_id);
-  out->state(in.state);
-  out->reason(in.reason);
-  out->refusal(in.refusal);
+  setText(out->state(), core::navStateName(in.state));
+  setText(out->reason(), in.reason);
+  setText(out->refusal(), in.refusal);
   out->goal(toIdl(in.goal));
   out->distance_left_m(in.distance_left_m);
-  out->mode(in.mode);
+  setText(out->mode(), core::controlModeName(in.mode));
+  setText(out->controller_id(), in.controller_id);
+  setText(out->controller_participant(), in.controller_participant);
 }
 
 void fromIdl(const m::NavStatus& in, NavStatus* out) {
   out->stamp_s = in.stamp_s();
   out->goal_id = in.goal_id();
-  out->state = in.state();
-  out->reason = in.reason();
-  out->refusal = in.refusal();
+  // withinLimits() has checked that both words parse.
+  out->state = core::parseNavState(in.state().c_str()).value_or(core::NavState::idle);
+  out->reason = text(in.reason());
+  out->refusal = text(in.refusal());
   out->goal = fromIdl(in.goal());
   out->distance_left_m = in.distance_left_m();
-  out->mode = in.mode();
+  out->mode = core::parseControlMode(in.mode().c_str()).value_or(core::ControlMode::click);
+  out->controller_id = text(in.controller_id());
+  out->controller_participant = text(in.controller_participant());
 }
 
 bool withinLimits(const m::NavStatus& in, std::string* why) {
   return LimitCheck(why)
-      .text("state", in.state())
-      .text("reason", in.reason())
-      .text("refusal", in.refusal())
-      .text("mode", in.mode())
+      .word("state", text(in.state()), core::parseNavState(in.state().c_str()).has_value())
+      .word("mode", text(in.mode()), core::parseControlMode(in.mode().c_str()).has_value())
       .ok();
 }
 
@@ -426,7 +456,7 @@ void toIdl(const CmdControl& in, m::CmdControl* out) {
   out->stamp_s(in.stamp_s);
   out->seq(in.seq);
   out->command(static_cast<std::uint8_t>(in.command));
-  out->mode(in.mode);
+  setText(out->mode(), in.mode);
   out->joints_deg(toIdl(in.joints_deg));
 }
 
@@ -435,16 +465,18 @@ void fromIdl(const m::CmdControl& in, CmdControl* out) {
   out->seq = in.seq();
   // Unknown command values are delivered as they are; the agent refuses them.
   out->command = static_cast<CmdControl::Command>(in.command());
-  out->mode = in.mode();
+  out->mode = text(in.mode());
   out->joints_deg = fromIdl(in.joints_deg());
 }
 
 bool withinLimits(const m::CmdControl& in, std::string* why) {
-  return LimitCheck(why).text("mode", in.mode()).joints("joints_deg", in.joints_deg()).ok();
+  return LimitCheck(why)
+      .joints("joints_deg", in.joints_deg(), Limits::kMaxJoints)
+      .ok();
 }
 
 void toIdl(const Heartbeat& in, m::Heartbeat* out) {
-  out->sender_id(in.sender_id);
+  setText(out->sender_id(), in.sender_id);
   out->seq(in.seq);
   out->send_stamp_s(in.send_stamp_s);
   out->echo_seq(in.echo_seq);
@@ -453,7 +485,7 @@ void toIdl(const Heartbeat& in, m::Heartbeat* out) {
 }
 
 void fromIdl(const m::Heartbeat& in, Heartbeat* out) {
-  out->sender_id = in.sender_id();
+  out->sender_id = text(in.sender_id());
   out->seq = in.seq();
   out->send_stamp_s = in.send_stamp_s();
   out->echo_seq = in.echo_seq();
@@ -462,7 +494,9 @@ void fromIdl(const m::Heartbeat& in, Heartbeat* out) {
 }
 
 bool withinLimits(const m::Heartbeat& in, std::string* why) {
-  return LimitCheck(why).text("sender_id", in.sender_id()).ok();
+  (void)in;
+  (void)why;
+  return true;  // only bounded strings: Fast DDS cuts them at the bound
 }
 
 }  // namespace clickgo::transport::detail

@@ -15,16 +15,21 @@
 
 namespace clickgo::transport::detail {
 
-/// @brief Sane upper bounds of incoming and outgoing samples.
+/// @brief The bounds of idl/*.idl (keep both in step): a sample over one is dropped on
+/// receipt (and reported), and write() refuses to send one.
 struct Limits {
-  static constexpr std::size_t kMaxJpegBytes = 4u << 20;
-  static constexpr std::size_t kMaxBeams = 10000;
-  static constexpr std::size_t kMaxPathPoses = 100000;
-  static constexpr std::size_t kMaxListItems = 256;          ///< joints, capabilities, chain rows
-  static constexpr std::size_t kMaxFootprintVertices = 256;  ///< bound in telemetry.idl
-  static constexpr std::size_t kMaxDescriptionItems = 32;    ///< chain, joints: telemetry.idl
-  static constexpr std::size_t kMaxStringBytes = 4096;
-  static constexpr std::size_t kMaxRobotIdBytes = 200;  ///< key of clickgo/robots
+  static constexpr std::size_t kMaxJpegBytes = 4194304;  ///< VideoFrame.jpeg
+  static constexpr std::size_t kMaxBeams = 10000;        ///< Scan.angles_rad, ranges_m
+  static constexpr std::size_t kMaxPathPoses = 10000;    ///< Path.poses
+  static constexpr std::size_t kMaxJoints = 16;          ///< VideoFrame, CmdControl joints
+  static constexpr std::size_t kMaxCapabilities = 16;    ///< RobotAnnouncement.capabilities
+  static constexpr std::size_t kMaxFootprintVertices = 256;  ///< RobotDescription.footprint_m
+  static constexpr std::size_t kMaxDescriptionItems = 32;    ///< chain, joints, joint limits
+  // Strings are fixed_string<N> in the generated code (string<N> in the IDL): Fast DDS cuts
+  // a longer incoming one at N bytes, and convert.cpp cuts an outgoing one at a character
+  // boundary. Two bounds are needed by name here:
+  static constexpr std::size_t kWordBytes = 32;  ///< capabilities
+  static constexpr std::size_t kAxisBytes = 8;   ///< RobotDescription.optical_axes items
 };
 
 /// @brief The generated type of each message.

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -19,6 +20,8 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/common/InstanceHandle.h>
+#include <fastdds/rtps/common/Token.h>
 #include <map>
 #include <mutex>
 #include <shared_mutex>
@@ -131,7 +134,58 @@ void validate(const NodeOptions& o) {
   }
 }
 
+/// 24 hex digits of a GUID prefix.
+std::string prefixHex(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  out.reserve(2 * eprosima::fastrtps::rtps::GuidPrefix_t::size);
+  for (const auto byte : prefix.value) {
+    out.push_back(kHex[(byte >> 4) & 0xF]);
+    out.push_back(kHex[byte & 0xF]);
+  }
+  return out;
+}
+
+std::string prefixHex(const dds::InstanceHandle_t& writer) {
+  return prefixHex(eprosima::fastrtps::rtps::iHandle2GUID(writer).guidPrefix);
+}
+
 }  // namespace
+
+/// The certificate subjects of the remote participants (DDS Security), by GUID prefix, from
+/// the identity token each one announces (PKI-DH property "dds.cert.sn").
+class SubjectBook : public dds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(dds::DomainParticipant* /*participant*/,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    const std::string prefix = prefixHex(info.info.m_guid.guidPrefix);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) {
+      subjects_.erase(prefix);
+      return;
+    }
+#if HAVE_SECURITY
+    const std::string* sn = eprosima::fastrtps::rtps::DataHolderHelper::find_property_value(
+        info.info.identity_token_, "dds.cert.sn");
+    if (sn != nullptr && subjects_.size() < kMaxParticipants) {
+      subjects_[prefix] = sn->substr(0, kMaxSubjectBytes);
+    }
+#endif
+  }
+
+  std::string subjectOf(const std::string& prefix) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = subjects_.find(prefix);
+    return it == subjects_.end() ? std::string() : it->second;
+  }
+
+ private:
+  static constexpr std::size_t kMaxParticipants = 4096;
+  static constexpr std::size_t kMaxSubjectBytes = 256;
+  mutable std::mutex mutex_;
+  std::map<std::string, std::string> subjects_;
+};
 
 /// What a Node shares with its writers and readers, so that either may be destroyed first.
 struct NodeCore {
@@ -145,6 +199,17 @@ struct NodeCore {
   dds::Publisher* publishers[2] = {nullptr, nullptr};  ///< [0] default, [1] robot partition
   dds::Subscriber* subscribers[2] = {nullptr, nullptr};
   std::map<TopicId, dds::Topic*> topics;
+  SubjectBook subjects;   ///< participant listener; outlives the participant
+  std::string self;       ///< this participant's GUID prefix
+
+  Sender senderOf(const dds::InstanceHandle_t& writer) const {
+    Sender s;
+    s.participant = prefixHex(writer);
+    if (!options.security_dir.empty()) {
+      s.subject = subjects.subjectOf(s.participant);
+    }
+    return s;
+  }
 
   std::string partition() const { return "robot." + options.robot_id; }
 
@@ -285,8 +350,8 @@ class ReaderListener : public ReaderListenerBase {
   using Idl = typename IdlOf<M>::Type;
   static constexpr bool kKeyed = std::is_same_v<M, RobotAnnouncement>;
 
-  explicit ReaderListener(ReaderCallbacks<M> callbacks)
-      : callbacks_(std::move(callbacks)), topic_(topicName(TopicOf<M>::id)) {}
+  ReaderListener(const NodeCore* core, ReaderCallbacks<M> callbacks)
+      : core_(core), callbacks_(std::move(callbacks)), topic_(topicName(TopicOf<M>::id)) {}
 
   void on_data_available(dds::DataReader* reader) override {
     Idl sample;
@@ -305,8 +370,12 @@ class ReaderListener : public ReaderListenerBase {
   void on_subscription_matched(dds::DataReader* /*reader*/,
                                const dds::SubscriptionMatchedStatus& status) override {
     matched_.store(status.current_count);
-    if (kKeyed && status.current_count_change < 0) {
-      goneWriter(status.last_publication_handle);
+    if (status.current_count_change < 0) {
+      if (kKeyed) {
+        goneWriter(status.last_publication_handle);
+      }
+      invokeUser(topic_, "on_writer_gone", callbacks_.on_writer_gone,
+                 core_->senderOf(status.last_publication_handle));
     }
     invokeUser(topic_, "on_matched", callbacks_.on_matched, status.current_count);
   }
@@ -322,6 +391,8 @@ class ReaderListener : public ReaderListenerBase {
       if (kKeyed) {
         goneWriter(status.last_publication_handle);
       }
+      invokeUser(topic_, "on_writer_gone", callbacks_.on_writer_gone,
+                 core_->senderOf(status.last_publication_handle));
       invokeUser(topic_, "on_liveliness", callbacks_.on_liveliness, false);
     } else if (status.alive_count_change > 0) {
       invokeUser(topic_, "on_liveliness", callbacks_.on_liveliness, true);
@@ -340,6 +411,8 @@ class ReaderListener : public ReaderListenerBase {
       std::string why;
       if (!withinLimits(sample, &why)) {
         dropped(why);
+        invokeUser(topic_, "on_rejected", callbacks_.on_rejected,
+                   core_->senderOf(info.publication_handle), why);
         return;
       }
       M message;
@@ -348,6 +421,10 @@ class ReaderListener : public ReaderListenerBase {
         seen(info.instance_handle, info.publication_handle, message.robot_id);
       }
       invokeUser(topic_, "on_data", callbacks_.on_data, message);
+      if (callbacks_.on_sample) {
+        invokeUser(topic_, "on_sample", callbacks_.on_sample, message,
+                   core_->senderOf(info.publication_handle));
+      }
     } else if (info.instance_state != dds::ALIVE_INSTANCE_STATE) {
       if constexpr (kKeyed) {
         goneInstance(info.instance_handle);
@@ -358,7 +435,7 @@ class ReaderListener : public ReaderListenerBase {
   void dropped(const std::string& why) {
     const auto n = ++dropped_;
     if (n == 1 || n % 100 == 0) {
-      transportLog().warn("{}: dropped an oversized sample ({} so far): {}", topic_, n, why);
+      transportLog().warn("{}: dropped a sample over the limits ({} so far): {}", topic_, n, why);
     }
   }
 
@@ -398,6 +475,7 @@ class ReaderListener : public ReaderListenerBase {
     }
   }
 
+  const NodeCore* core_;  ///< outlives the listener (held by the ReaderImpl)
   ReaderCallbacks<M> callbacks_;
   const char* topic_;
   std::atomic<unsigned long> dropped_{0};
@@ -466,7 +544,8 @@ class NodeImpl {
     core_->options = options;
     const dds::DomainParticipantQos qos = participantQos(options);  // may throw (security)
     core_->participant = dds::DomainParticipantFactory::get_instance()->create_participant(
-        static_cast<dds::DomainId_t>(options.domain_id), qos);
+        static_cast<dds::DomainId_t>(options.domain_id), qos, &core_->subjects,
+        dds::StatusMask::none());
     if (core_->participant == nullptr) {
       throw TransportError(
           "cannot create the DDS participant on domain " + std::to_string(options.domain_id) +
@@ -474,6 +553,7 @@ class NodeImpl {
                ? std::string()
                : " (were the security files of " + options.security_dir + " accepted?)"));
     }
+    core_->self = prefixHex(core_->participant->guid().guidPrefix);
     core_->alive = true;
   }
 
@@ -496,6 +576,7 @@ class NodeImpl {
   NodeImpl& operator=(const NodeImpl&) = delete;
 
   const NodeOptions& options() const { return core_->options; }
+  const std::string& participantId() const { return core_->self; }
 
   template <class M>
   std::unique_ptr<WriterImpl> createWriter() {
@@ -511,7 +592,7 @@ class NodeImpl {
     constexpr TopicId id = TopicOf<M>::id;
     core_->requireRobot(id);
     auto impl = std::make_unique<ReaderImpl>(
-        core_, id, std::make_unique<ReaderListener<M>>(std::move(callbacks)));
+        core_, id, std::make_unique<ReaderListener<M>>(core_.get(), std::move(callbacks)));
     impl->create(dds::TypeSupport(new typename PubSubOf<M>::Type()));
     return impl;
   }
@@ -570,6 +651,10 @@ Node::~Node() = default;
 
 const NodeOptions& Node::options() const {
   return impl_->options();
+}
+
+std::string Node::participantId() const {
+  return impl_->participantId();
 }
 
 template <class M>

@@ -31,7 +31,15 @@ struct StreamQos {
   double lease_s = 0.0;         ///< automatic liveliness lease, 0 = infinite
   double announcement_s = 0.0;  ///< writer liveliness assertion period
   double heartbeat_s = 0.0;     ///< reliable writer heartbeat period, 0 = Fast DDS default
+  /// Samples bounded large (video 4 MB, scan, path): allocate as needed and reuse, instead of
+  /// preallocating the bound for every history slot.
+  bool large = false;
 };
+
+/// Writers a reader matches at most: each console or agent has one per topic, so this is
+/// far above any real setup and stops a peer that creates writers by the thousand.
+constexpr int kMaxMatchedWriters = 32;
+constexpr int kMaxRobotInstances = 256;  ///< robots announced on one domain
 
 StreamQos streamQos(TopicId id) {
   StreamQos q;
@@ -43,7 +51,8 @@ StreamQos streamQos(TopicId id) {
       q.announcement_s = StreamTiming::kRobotsAnnounceS;
       break;
     case TopicId::video:
-      break;  // best effort, keep last 1: a late frame is worthless
+      q.large = true;  // best effort, keep last 1: a late frame is worthless
+      break;
     case TopicId::robot_description:
       q.reliable = true;
       q.transient_local = true;
@@ -53,6 +62,7 @@ StreamQos streamQos(TopicId id) {
       break;
     case TopicId::scan:
       q.depth_reader = 2;
+      q.large = true;
       break;
     case TopicId::nav_status:
       // A late joiner gets the current state only; a live reader keeps a short queue so
@@ -64,6 +74,7 @@ StreamQos streamQos(TopicId id) {
     case TopicId::path:
       q.reliable = true;
       q.transient_local = true;
+      q.large = true;
       break;
     case TopicId::cmd_velocity:
       q.reliable = true;
@@ -111,6 +122,9 @@ void applyCommon(const StreamQos& s, int depth, Qos* q) {
   // Data-sharing needs bounded, unkeyed types; turn it off so every stream takes the same,
   // configured path (SHM or UDP) and leaves no fast_datasharing_* files behind.
   q->data_sharing().off();
+  if (s.large) {
+    q->endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  }
 }
 
 std::string requireFile(const std::filesystem::path& dir, const char* name) {
@@ -167,6 +181,15 @@ dds::DataReaderQos readerQos(TopicId id) {
   const StreamQos s = streamQos(id);
   dds::DataReaderQos q = dds::DATAREADER_QOS_DEFAULT;
   applyCommon(s, s.depth_reader, &q);
+  // Resource limits: a bounded history whatever the peers send, and a bounded number of
+  // matched writers (a flood of writers cannot grow the reader without limit).
+  const bool keyed = id == TopicId::robots;
+  q.resource_limits().max_instances = keyed ? kMaxRobotInstances : 1;
+  q.resource_limits().max_samples_per_instance = s.depth_reader;
+  q.resource_limits().max_samples = (keyed ? kMaxRobotInstances : 1) * s.depth_reader;
+  q.resource_limits().allocated_samples = s.depth_reader;
+  q.reader_resource_limits().matched_publisher_allocation =
+      eprosima::fastrtps::ResourceLimitedContainerConfig(1u, kMaxMatchedWriters, 1u);
   return q;
 }
 

@@ -18,12 +18,13 @@
 #include "clickgo/agent/robot_driver.hpp"
 #include "clickgo/core/projection.hpp"
 #include "clickgo/core/robot_config.hpp"
+#include "clickgo/core/states.hpp"
 
 namespace clickgo::nav {
 
-enum class NavState { idle, navigating, aligning, arrived, failed, cancelled, suspended };
-/// "idle", "navigating", ... (SPEC §3)
-const char* navStateName(NavState s);
+/// The navigation states (one definition with the console: core/states.hpp).
+using core::NavState;
+using core::navStateName;
 
 /// A click on a video frame.
 struct ClickGoal {

@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include "clickgo/core/states.hpp"
+
 namespace clickgo::safety {
 
 /// Tolerance of the timeout comparisons (sums of clock steps are not exact).
@@ -50,9 +52,8 @@ class StalenessMonitor : public Deadline {
   std::optional<double> lastSample() const { return last(); }
 };
 
-enum class LinkState { never, up, lost };
-/// @brief "never", "up", "lost".
-const char* linkStateName(LinkState s);
+using core::LinkState;  // one definition with the console (core/states.hpp)
+using core::linkStateName;
 
 /// @brief The console link. Up when a console heartbeat arrives; lost when heartbeats stop
 /// for heartbeat_timeout_s (0.4 s, so loss is declared within 0.5 s even at a 20 Hz check),
@@ -89,49 +90,32 @@ class LinkMonitor {
   std::uint64_t connects_ = 0;
 };
 
-/// @brief Clock offset of the console relative to this host (console - local, seconds),
-/// from NTP-style heartbeat echoes, or from one-way stamps until an echo arrives.
-class ClockOffsetEstimator {
- public:
-  /// @brief A console heartbeat sent at sender_send_s (console clock) arrived at
-  /// local_receive_s (local wall clock). One-way estimate, used until echoes arrive.
-  void onOneWay(double sender_send_s, double local_receive_s);
-  /// @brief NTP sample: t1 local send, t2 console receive, t3 console send, t4 local receive.
-  void onEcho(double t1, double t2, double t3, double t4);
-  /// @brief console clock - local clock; nullopt before any sample.
-  std::optional<double> offset() const;
-  /// @brief Round-trip time of the best (shortest) recent echo; nullopt before one.
-  std::optional<double> rtt() const { return rtt_s_; }
-  void reset();
-
- private:
-  std::optional<double> one_way_;
-  std::optional<double> ntp_;
-  std::optional<double> rtt_s_;
-};
-
 /// @brief Verdict on an incoming command.
-enum class Admission { accepted, duplicate, before_reconnect, stale, no_link };
-/// @brief "accepted", "duplicate", "before_reconnect", "stale", "no_link".
+enum class Admission { accepted, duplicate, before_reconnect, stale, future };
+/// @brief "accepted", "duplicate", "before_reconnect", "stale", "future".
 const char* admissionName(Admission a);
 
-/// @brief Never replays commands: drops commands sent before the last reconnect (their
-/// stamps are older than the first heartbeat after it, both on the sender's clock), commands
-/// older than max_age_s on the sender's clock corrected by the offset, and repeated or
-/// out-of-order sequence numbers.
+/// @brief Never replays commands of one sender (the caller keeps one per console and
+/// stream): drops commands sent before the last reconnect (their stamps are older than the
+/// first heartbeat after it, both on the sender's clock), commands older than max_age_s or
+/// more than max_future_s ahead on the sender's clock corrected by the offset, and repeated
+/// or out-of-order sequence numbers.
 class ReplayGuard {
  public:
-  explicit ReplayGuard(double max_age_s = 0.5) : max_age_s_(max_age_s) {}
+  explicit ReplayGuard(double max_age_s = 0.5, double max_future_s = 0.5)
+      : max_age_s_(max_age_s), max_future_s_(max_future_s) {}
   /// @brief The link came up again; sender_stamp_s is the send stamp of the heartbeat that
   /// brought it up. Sequence numbers restart being tracked.
   void onReconnect(double sender_stamp_s);
   /// @brief Checks a command (sender stamp, sender seq) against local_now_s (local wall
-  /// clock) with the offset (sender - local). A missing offset skips the age test.
+  /// clock) with the offset (sender - local). A missing offset skips the age and future
+  /// tests. A refused command changes nothing.
   Admission admit(double sender_stamp_s, std::uint64_t seq, double local_now_s,
                   std::optional<double> offset_s);
 
  private:
   double max_age_s_;
+  double max_future_s_;
   std::optional<double> reconnect_stamp_s_;
   std::optional<std::uint64_t> last_seq_;
   double last_stamp_s_ = 0.0;

@@ -25,6 +25,9 @@ struct AgentOptions {
   double participant_lease_s = 2.0;
   std::string navigator_ini;  ///< empty = resources/nav/reactive.ini
   int jpeg_quality = 80;
+  /// How long the agent listens for another agent announcing its robot id before it
+  /// announces itself (exit 2 if one does).
+  double duplicate_check_s = 1.5;
 };
 
 /// @brief Result of parsing: options, or an exit code and a message.

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "clickgo/core/types.hpp"
@@ -28,7 +29,10 @@ struct AgentSnapshot {
   double true_v_mps = 0.0;  ///< odometry speed of the base
   std::string nav_state;    ///< SPEC state word
   std::uint64_t goal_id = 0;
-  std::string link;  ///< "never", "up", "lost"
+  std::string link;  ///< the controller's link: "never" (nobody in control), "up", "lost"
+  std::string controller_id;  ///< name of the console in control, empty when none
+  std::size_t consoles = 0;   ///< consoles heard recently
+  std::uint64_t commands_refused = 0;
   std::string stop_cause;
   std::string mode;  ///< "click" or "joystick"
   std::uint64_t frames_published = 0;
@@ -66,6 +70,12 @@ class AgentService {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+};
+
+/// @brief Another agent already announces this robot id on the domain (exit 2).
+class DuplicateRobotError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 /// @brief The whole program: parse, run until SIGINT/SIGTERM, exit code (0, 2 for usage or

@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "clickgo/transport/heartbeat.hpp"
 #include "clickgo/transport/messages.hpp"
 #include "clickgo/transport/node.hpp"
 
@@ -28,6 +29,8 @@ struct ConsoleClientOptions {
   bool loopback_only = false;
   double lease_duration_s = 2.0;
   double heartbeat_period_s = 0.1;
+  /// Send take_control once when the robot is first heard (as the console does).
+  bool take_control = true;
 };
 
 /// @brief Statistics of the video received.
@@ -59,6 +62,10 @@ class ConsoleClient {
   bool robotGone(const std::string& robot_id) const;
   /// @brief Round-trip time from the agent's heartbeat echoes, if any.
   std::optional<double> rtt() const;
+  /// @brief This client's participant (what the agent knows it by).
+  std::string participantId() const;
+  /// @brief The latest nav_status names this client as the controller.
+  bool inControl() const;
   VideoStats videoStats() const;
   void resetVideoStats();
 
@@ -100,11 +107,10 @@ class ConsoleClient {
   std::optional<transport::RobotDescription> description_;
   std::vector<transport::NavStatus> statuses_;
   std::set<std::string> announced_, gone_;
-  std::optional<double> rtt_s_;
   VideoStats video_;
-  std::uint64_t peer_seq_ = 0;
-  double peer_send_s_ = 0.0, peer_received_s_ = 0.0;
-  std::uint64_t heartbeat_seq_ = 0;
+  transport::HeartbeatExchange exchange_;
+  std::string robot_participant_;  ///< the announcer of options_.robot_id
+  bool robot_heard_ = false, took_control_ = false;
   std::uint64_t velocity_seq_ = 0, control_seq_ = 0;
 
   std::atomic<bool> running_{true};

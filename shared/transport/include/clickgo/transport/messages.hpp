@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "clickgo/core/robot_config.hpp"
+#include "clickgo/core/states.hpp"
 #include "clickgo/core/types.hpp"
 
 namespace clickgo::transport {
@@ -19,6 +20,19 @@ namespace clickgo::transport {
 inline double wireNow_s() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
+
+/// @brief Who wrote a sample, as DDS delivered it: never a field of the message, which any
+/// peer can fill with anything.
+struct Sender {
+  /// GUID prefix of the writing participant: 24 lower-case hex digits. All writers of one
+  /// participant share it (a console's heartbeats and commands, an agent's streams).
+  std::string participant;
+  /// With DDS Security: the certificate subject of that participant as its identity token
+  /// names it (RFC 2253 form, "CN=op1,O=ClickGo"); empty without security.
+  std::string subject;
+  bool operator==(const Sender& o) const { return participant == o.participant; }
+  bool operator!=(const Sender& o) const { return !(*this == o); }
+};
 
 /// clickgo/robots (default partition): who is on the domain.
 struct RobotAnnouncement {
@@ -67,12 +81,20 @@ struct Scan {
 struct NavStatus {
   double stamp_s = 0.0;
   std::uint64_t goal_id = 0;
-  std::string state;    ///< idle navigating aligning arrived failed cancelled suspended
+  core::NavState state = core::NavState::idle;  ///< its word on the wire
   std::string reason;   ///< words for the operator; empty if none
-  std::string refusal;  ///< SPEC refusal code when a goal or command was refused, else empty
+  /// Code of the last refused goal or command ("outside_image", "not_in_control", ...) in
+  /// the first status after the refusal, else empty.
+  std::string refusal;
   core::Pose2D goal;    ///< odometry frame
   double distance_left_m = 0.0;
-  std::string mode;  ///< "click" or "joystick"
+  core::ControlMode mode = core::ControlMode::click;  ///< its word on the wire
+  /// Name of the console in control (the sender_id of its heartbeats; with DDS Security
+  /// its certificate subject); empty when no console holds control.
+  std::string controller_id;
+  /// Sender::participant of the console in control (empty when none): names can repeat,
+  /// this cannot; a console compares it with its own Node::participantId().
+  std::string controller_participant;
 };
 
 /// clickgo/path: the planned path (odometry frame).
@@ -109,12 +131,14 @@ struct CmdControl {
     cancel = 1,
     resume = 2,
     set_mode = 3,
-    set_joints = 4
+    set_joints = 4,
+    take_control = 5,    ///< ask for control (granted if free or the holder's link is lost)
+    release_control = 6  ///< give control up
   };
   double stamp_s = 0.0;
   std::uint64_t seq = 0;
   Command command = Command::stop;
-  std::string mode;              ///< for set_mode: "click" or "joystick"
+  std::string mode;              ///< for set_mode: "click" or "joystick" (validated by the agent)
   core::JointValues joints_deg;  ///< for set_joints
 };
 
@@ -122,7 +146,9 @@ struct CmdControl {
 /// and send stamp with its own receive stamp; with the arrival time t4 the sender computes
 /// rtt = (t4 - t1) - (t3 - t2) and offset = ((t2 - t1) + (t3 - t4)) / 2.
 struct Heartbeat {
-  std::string sender_id;  ///< robot id or console id
+  /// Robot id, or the console's name for people ("op1@desk"). Only a name: receivers tell
+  /// peers apart by the participant that wrote the sample (Sender), never by this field.
+  std::string sender_id;
   std::uint64_t seq = 0;
   double send_stamp_s = 0.0;          ///< t3: sent now
   std::uint64_t echo_seq = 0;         ///< seq of the last heartbeat received from the peer

@@ -7,12 +7,17 @@
 /// place (qos.cpp) after SPEC §5. Callbacks run on Fast DDS threads: keep them short.
 ///
 /// Things worth knowing:
+/// - Every sample comes with its Sender: the participant that wrote it, from the RTPS
+///   header (and, with DDS Security, its certificate subject). Tell peers apart by it, never
+///   by a field of the message.
 /// - A reader also matches the writers of its own Node on the same topic (heartbeat goes
-///   both ways): filter your own samples (e.g. by sender_id); on_matched counts them too.
-/// - Incoming values are delivered as they are (NaN included); only sizes are bounded:
-///   a sample over the limits (JPEG > 4 MB, > 10000 beams, > 100000 path poses, lists
-///   > 256 items, strings > 4 KB; robot_description: footprint <= 256 vertices, chain,
-///   joints and joint limits <= 32) is dropped and logged, and write() refuses to send one.
+///   both ways): filter your own samples with participantId(); on_matched counts them too.
+/// - Incoming values are delivered as they are (NaN included); only sizes and the contract's
+///   words are checked: a sample over the bounds of idl/*.idl (JPEG 4 MB, 10000 beams and
+///   path poses, 16 joints, strings 32-512 bytes) or with an unknown state word is dropped,
+///   logged and reported to on_rejected; write() refuses to send one.
+/// - Readers hold a bounded number of samples (DDS resource limits): a flood costs at most
+///   that much memory; what a reader cannot hold is lost like any best-effort sample.
 /// - Writers and readers may outlive their Node; write() then returns false.
 /// - Fast DDS exits the process on a domain id above 232: the constructor refuses them.
 
@@ -68,6 +73,13 @@ template <> struct TopicOf<Heartbeat> { static constexpr TopicId id = TopicId::h
 template <class M>
 struct ReaderCallbacks {
   std::function<void(const M&)> on_data;
+  /// As on_data, with the writer's identity; both are called when both are set.
+  std::function<void(const M&, const Sender&)> on_sample;
+  /// A sample that arrived but was dropped (over a bound, unknown word): who sent it, why.
+  std::function<void(const Sender&, const std::string& why)> on_rejected;
+  /// A writer of this topic went away: unmatched (deleted, participant gone) or lost
+  /// liveliness (topics with a lease). Says which participant's writer it was.
+  std::function<void(const Sender&)> on_writer_gone;
   /// For the robots topic: an announced robot went away, once per announcement: its agent
   /// stopped (writer deleted, participant gone) or lost liveliness (killed: ~1 s lease).
   std::function<void(const std::string& robot_id)> on_instance_gone;
@@ -130,6 +142,8 @@ class Node {
   std::unique_ptr<Reader<M>> createReader(ReaderCallbacks<M> callbacks);
 
   const NodeOptions& options() const;
+  /// @brief This participant's GUID prefix (Sender::participant of what it writes).
+  std::string participantId() const;
 
  private:
   std::unique_ptr<detail::NodeImpl> impl_;

@@ -1,0 +1,144 @@
+#include "inbox.hpp"
+
+#include <chrono>
+#include <functional>
+
+namespace clickgo::service::detail {
+
+bool Inbox::isStop(const Inbound& in) const {
+  const auto* c = std::get_if<transport::CmdControl>(&in.message);
+  return c != nullptr && c->command == transport::CmdControl::Command::stop;
+}
+
+void Inbox::post(Inbound in) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (std::holds_alternative<DeadlineMissed>(in.message)) {
+      if (deadline_) {
+        return;
+      }
+      deadline_ = true;
+      items_.push_back(std::move(in));
+    } else {
+      auto it = per_console_.find(in.from.participant);
+      if (it == per_console_.end()) {
+        if (per_console_.size() >= kConsoles) {
+          if (isStop(in)) {
+            // Kept aside, once per console; when even that is full, a stop is pending
+            // already and the robot stops anyway.
+            bool known = false;
+            for (const auto& s : stops_aside_) {
+              known = known || s.from == in.from;
+            }
+            if (!known && stops_aside_.size() < kConsoles) {
+              stops_aside_.push_back(std::move(in));
+            }
+            cv_.notify_all();
+          } else {
+            ++dropped_other_;
+          }
+          return;
+        }
+        it = per_console_.emplace(in.from.participant, PerConsole{}).first;
+      }
+      PerConsole& pc = it->second;
+      const std::size_t index = items_.size();
+      auto replace = [&](std::optional<std::size_t>& slot) {
+        if (slot) {
+          items_[*slot] = std::move(in);  // newest wins, in the place of the older one
+          return true;
+        }
+        slot = index;
+        return false;
+      };
+      bool queued = true;
+      std::visit(
+          [&](const auto& m) {
+            using T = std::decay_t<decltype(m)>;
+            if constexpr (std::is_same_v<T, transport::CmdVelocity>) {
+              queued = !replace(pc.velocity);
+            } else if constexpr (std::is_same_v<T, transport::Heartbeat>) {
+              queued = !replace(pc.heartbeat);
+            } else if constexpr (std::is_same_v<T, transport::CmdGoal>) {
+              if (pc.goals >= kGoals) {
+                ++pc.goals_over;
+                queued = false;
+              } else {
+                ++pc.goals;
+              }
+            } else if constexpr (std::is_same_v<T, transport::CmdControl>) {
+              if (m.command == transport::CmdControl::Command::stop) {
+                if (pc.stop) {
+                  queued = false;  // one stop queued already: a second changes nothing
+                } else {
+                  pc.stop = index;
+                }
+              } else if (pc.controls >= kControls) {
+                ++pc.controls_over;
+                queued = false;
+              } else {
+                ++pc.controls;
+              }
+            } else if constexpr (std::is_same_v<T, WriterGone>) {
+              queued = !pc.writer_gone;
+              pc.writer_gone = true;
+            } else if constexpr (std::is_same_v<T, Rejected>) {
+              if (pc.rejected >= kRejected) {
+                ++dropped_other_;
+                queued = false;
+              } else {
+                ++pc.rejected;
+              }
+            }
+          },
+          in.message);
+      if (queued) {
+        items_.push_back(std::move(in));
+      }
+    }
+  }
+  cv_.notify_all();
+}
+
+Inbox::Batch Inbox::take() {
+  Batch b;
+  std::lock_guard<std::mutex> lock(mutex_);
+  b.items.reserve(stops_aside_.size() + items_.size());
+  for (auto& s : stops_aside_) {
+    b.items.push_back(std::move(s));
+  }
+  for (auto& i : items_) {
+    b.items.push_back(std::move(i));
+  }
+  for (const auto& [participant, pc] : per_console_) {
+    transport::Sender from;
+    from.participant = participant;
+    if (pc.goals_over > 0) {
+      b.overflow.push_back({from, "clickgo/cmd_goal", pc.goals_over});
+    }
+    if (pc.controls_over > 0) {
+      b.overflow.push_back({from, "clickgo/cmd_control", pc.controls_over});
+    }
+  }
+  b.dropped_other = dropped_other_;
+  stops_aside_.clear();
+  items_.clear();
+  per_console_.clear();
+  deadline_ = false;
+  dropped_other_ = 0;
+  return b;
+}
+
+void Inbox::wait(double timeout_s, const std::function<bool()>& stop_waiting) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  cv_.wait_for(lock, std::chrono::duration<double>(timeout_s > 0.0 ? timeout_s : 0.0), [&] {
+    return !items_.empty() || !stops_aside_.empty() || stop_waiting();
+  });
+}
+
+std::size_t Inbox::size() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return items_.size() + stops_aside_.size();
+}
+
+}  // namespace clickgo::service::detail

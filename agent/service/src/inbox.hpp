@@ -1,0 +1,95 @@
+#pragma once
+/// @file inbox.hpp
+/// @brief Internal: the bounded hand-off of DDS input to the control thread. Fast DDS
+/// threads post; the control thread takes everything at once, in arrival order.
+///
+/// Bounds, per console (writing participant), between two takes: the newest velocity command
+/// and the newest heartbeat replace older ones in place; at most kGoals goals and kControls
+/// control commands are queued, the excess is counted and refused `rate_limited` by the
+/// caller; at most kConsoles consoles have input queued, a newcomer beyond that only gets its
+/// `stop` through. A `stop` is never dropped: one stop per console is always queued (a second
+/// one before the take would do nothing more), and a stop from a console that finds the
+/// table full is kept aside and taken first.
+
+#include <condition_variable>
+#include <functional>
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "clickgo/transport/messages.hpp"
+
+namespace clickgo::service::detail {
+
+/// A writer of the console went away (unmatched or liveliness lost).
+struct WriterGone {};
+/// The controller's cmd_velocity stream missed its deadline (who is unknown to DDS here).
+struct DeadlineMissed {};
+/// A sample dropped by the transport (over a bound, unknown word).
+struct Rejected {
+  const char* topic = "";
+  std::string why;
+};
+
+struct Inbound {
+  std::variant<transport::CmdGoal, transport::CmdControl, transport::CmdVelocity,
+               transport::Heartbeat, WriterGone, DeadlineMissed, Rejected>
+      message;
+  transport::Sender from;
+  double received_steady_s = 0.0;
+  double received_wall_s = 0.0;
+};
+
+/// Commands the inbox could not hold: refused `rate_limited` by the caller.
+struct Overflow {
+  transport::Sender from;
+  const char* topic = "";
+  std::uint64_t count = 0;
+};
+
+class Inbox {
+ public:
+  static constexpr std::size_t kConsoles = 32;
+  static constexpr std::size_t kGoals = 4;
+  static constexpr std::size_t kControls = 16;
+  static constexpr std::size_t kRejected = 4;
+
+  /// From any thread. Wakes a waiting take when something was queued.
+  void post(Inbound in);
+
+  struct Batch {
+    std::vector<Inbound> items;       ///< arrival order (stops kept aside come first)
+    std::vector<Overflow> overflow;   ///< per console and topic
+    std::uint64_t dropped_other = 0;  ///< rejected-sample reports beyond kRejected
+  };
+  /// Takes everything queued.
+  Batch take();
+  /// Waits until something is queued, stop_waiting() is called or timeout_s passes.
+  void wait(double timeout_s, const std::function<bool()>& stop_waiting);
+  void notify() { cv_.notify_all(); }
+  /// Items queued now (tests).
+  std::size_t size() const;
+
+ private:
+  struct PerConsole {
+    std::optional<std::size_t> velocity, heartbeat, stop;  ///< index in items_
+    std::size_t goals = 0, controls = 0, rejected = 0;
+    bool writer_gone = false;
+    std::uint64_t goals_over = 0, controls_over = 0;
+  };
+  bool isStop(const Inbound& in) const;
+
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::vector<Inbound> items_;
+  std::map<std::string, PerConsole> per_console_;
+  std::vector<Inbound> stops_aside_;  ///< at most one per console, kConsoles in all
+  bool deadline_ = false;
+  std::uint64_t dropped_other_ = 0;
+};
+
+}  // namespace clickgo::service::detail

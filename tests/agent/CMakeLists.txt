@@ -2,7 +2,8 @@ if(NOT TARGET clickgo_agent_service)
   return()
 endif()
 # Pure parts: command line and message validation.
-add_executable(test_agent_unit test_agent_options.cpp test_validation.cpp)
+add_executable(test_agent_unit test_agent_options.cpp test_validation.cpp
+  test_control_arbiter.cpp)
 target_link_libraries(test_agent_unit PRIVATE clickgo::agent_service GTest::gtest_main
   clickgo_warnings)
 gtest_discover_tests(test_agent_unit DISCOVERY_TIMEOUT 60)
@@ -12,7 +13,8 @@ add_executable(clickgo-test-console test_console_main.cpp)
 target_link_libraries(clickgo-test-console PRIVATE clickgo::agent_client clickgo_warnings)
 
 # A real agent (in-process service, and the real binary) and a real client on private domains.
-add_executable(test_agent_dds test_agent_dds.cpp test_agent_process.cpp agent_test_util.cpp)
+add_executable(test_agent_dds test_agent_dds.cpp test_agent_process.cpp test_attacks.cpp
+  agent_test_util.cpp)
 target_link_libraries(test_agent_dds PRIVATE clickgo::agent_service clickgo::agent_client
   clickgo_test_process GTest::gtest_main clickgo_warnings)
 target_compile_definitions(test_agent_dds PRIVATE

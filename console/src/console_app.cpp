@@ -1,16 +1,20 @@
 #include "clickgo/console/console_app.hpp"
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <QApplication>
 #include <QFile>
 #include <QIcon>
 #include <QTextStream>
 #include <QTimer>
-#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "clickgo/console/dds_bridge.hpp"
 #include "clickgo/console/gamepad_input.hpp"
@@ -62,12 +66,29 @@ std::string defaultConsoleName() {
   return name.substr(0, 64);
 }
 
+/// The value of --name in the arguments as given (before Qt removes its own).
+std::optional<std::string> consoleNameArgument(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--name" && i + 1 < argc) {
+      return std::string(argv[i + 1]);
+    }
+    if (a.rfind("--name=", 0) == 0) {
+      return a.substr(7);
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 int runConsole(int argc, char** argv) {
   // Before any DDS participant exists: a signal during start-up must not kill the process
   // with its shared-memory files still there (the flag is acted on once the loop runs).
   transport::installShutdownHandlers();
+  // Qt's X11 platform takes "-name NAME" (and so "--name NAME") for itself and removes it:
+  // keep ours before QApplication sees the arguments.
+  const auto name_argument = consoleNameArgument(argc, argv);
   QApplication app(argc, argv);  // removes Qt's own arguments (-platform, ...)
   QApplication::setOrganizationName("ClickGo");
   QApplication::setApplicationName("clickgo-console");
@@ -108,7 +129,21 @@ int runConsole(int argc, char** argv) {
                  "Append 'frame_id latency_s' of every painted frame to FILE (figures)");
   cli.add_option("--quit-after", quit_after_s, "Quit after S seconds (figures, tests)");
   try {
-    cli.parse(argc, argv);
+    std::vector<std::string> args;  // CLI11 wants them last to first
+    if (name_argument) {
+      bool kept = false;  // not taken by Qt (another platform than xcb)
+      for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        kept = kept || a == "--name" || a.rfind("--name=", 0) == 0;
+      }
+      if (!kept) {
+        args = {*name_argument, "--name"};
+      }
+    }
+    for (int i = argc - 1; i >= 1; --i) {
+      args.emplace_back(argv[i]);
+    }
+    cli.parse(args);
   } catch (const CLI::ParseError& e) {
     return cli.exit(e) == 0 ? 0 : 2;
   }

@@ -93,9 +93,23 @@ void DdsBridge::onAnnouncement(const transport::RobotAnnouncement& a,
   }
   const QString id = QString::fromStdString(a.robot_id);
   switch (v) {
-    case RobotAnnouncers::Verdict::accepted:
+    case RobotAnnouncers::Verdict::accepted: {
       emit robotAnnounced(a);
+      // The connected robot's description, if its node was heard before this announcement.
+      std::optional<transport::RobotDescription> d;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        const auto it = pending_descriptions_.find(sender.participant);
+        if (it != pending_descriptions_.end() && link_robot_id_ == a.robot_id) {
+          d = std::move(it->second);
+          pending_descriptions_.erase(it);
+        }
+      }
+      if (d) {
+        emit robotDescription(*d);
+      }
       return;
+    }
     case RobotAnnouncers::Verdict::duplicate:
       if (warn) {
         emit error(tr("Two programs say they are robot %1: the console keeps the first one and "
@@ -168,12 +182,15 @@ void DdsBridge::disconnectRobot() {
   hb_.reset();
   sent_hb_.clear();
   own_participant_.clear();
+  link_robot_id_.clear();
+  pending_descriptions_.clear();
   ignored_.fill(0);
   ignored_reported_s_.fill(-1e300);
 }
 
 bool DdsBridge::fromRobot(transport::TopicId topic, const std::string& robot_id,
-                          const transport::Sender& sender) {
+                          const transport::Sender& sender,
+                          const transport::RobotDescription* pending) {
   const auto t = static_cast<std::size_t>(topic);
   std::uint64_t total = 0;
   std::optional<transport::RobotAnnouncement> back;
@@ -182,6 +199,14 @@ bool DdsBridge::fromRobot(transport::TopicId topic, const std::string& robot_id,
     std::lock_guard<std::mutex> lock(mutex_);
     const auto robot = announcers_.announcer(robot_id);
     if (!robot) {
+      if (pending != nullptr) {
+        // The robot's node may be heard before its announcement: keep what it sends only
+        // once (its description), to be passed on if the announcer turns out to be it.
+        if (pending_descriptions_.size() >= kPendingKept) {
+          pending_descriptions_.clear();
+        }
+        pending_descriptions_[sender.participant] = *pending;
+      }
       return false;  // not announced (yet): nobody to believe
     }
     if (sender.participant == *robot) {
@@ -236,6 +261,7 @@ void DdsBridge::connectRobot(const QString& robot_id) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       own_participant_ = link->node->participantId();
+      link_robot_id_ = id;
     }
     auto& n = *link->node;
     // A sample counts when this link is still the current one and the robot wrote it.
@@ -263,9 +289,9 @@ void DdsBridge::connectRobot(const QString& robot_id) {
     link->video = n.createReader<transport::VideoFrame>(std::move(video));
 
     transport::ReaderCallbacks<transport::RobotDescription> desc;
-    desc.on_sample = [this, take](const transport::RobotDescription& d,
-                                  const transport::Sender& s) {
-      if (take(TopicId::robot_description, s)) {
+    desc.on_sample = [this, gen, id](const transport::RobotDescription& d,
+                                     const transport::Sender& s) {
+      if (generation_.load() == gen && fromRobot(TopicId::robot_description, id, s, &d)) {
         emit robotDescription(d);
       }
     };
@@ -336,6 +362,7 @@ void DdsBridge::connectRobot(const QString& robot_id) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       own_participant_.clear();
+      link_robot_id_.clear();
     }
     emit error(tr("Cannot connect to robot %1: %2").arg(robot_id).arg(e.what()));
     return;

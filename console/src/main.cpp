@@ -1,4 +1,4 @@
-// clickgo-console: the operator console (SPEC §4). All logic is in clickgo_console_lib.
+// clickgo-console: the operator console. All logic is in clickgo_console_lib.
 #include "clickgo/console/console_app.hpp"
 
 int main(int argc, char** argv) {

@@ -6,7 +6,6 @@
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QKeyEvent>
-#include <QKeySequence>
 #include <QLabel>
 #include <QPushButton>
 #include <QScrollArea>
@@ -73,7 +72,6 @@ MainWindow::MainWindow(ConsoleViewModel* model, QWidget* parent)
   control_label_->setAccessibleName(tr("Who is driving"));
   col->addWidget(control_label_);
   take_control_button_ = bigButton(tr("Take control\n(Ctrl+T)"), side);
-  take_control_button_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_T));
   take_control_button_->setAccessibleName(tr("Take control"));
   col->addWidget(take_control_button_);
 
@@ -276,6 +274,16 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
     return QMainWindow::eventFilter(watched, event);
   }
   auto* ke = static_cast<QKeyEvent*>(event);
+  if (ke->key() == Qt::Key_T && (ke->modifiers() & Qt::ControlModifier) &&
+      !(ke->modifiers() & Qt::AltModifier)) {
+    // Ctrl+T: Take control. Here rather than as a shortcut: Qt fires shortcuts only in the
+    // active window, and keys reach this one without a window manager making it active.
+    if (event->type() == QEvent::KeyPress && !ke->isAutoRepeat()) {
+      take_control_button_->isEnabled() ? model_->takeControl()
+                                        : model_->showNotice(tr("You are driving already."));
+    }
+    return true;
+  }
   if (ke->modifiers() & (Qt::ControlModifier | Qt::AltModifier)) {
     return QMainWindow::eventFilter(watched, event);  // shortcuts (Alt+R)
   }

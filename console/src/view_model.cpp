@@ -390,7 +390,7 @@ void ConsoleViewModel::autoSelectRobot() {
       return;  // it may still be announced: wait a little
     }
   }
-  selectRobot(QString::fromStdString(robots_.front().robot_id));  // first discovered (SPEC §4)
+  selectRobot(QString::fromStdString(robots_.front().robot_id));  // the first discovered
 }
 
 void ConsoleViewModel::onRobotGone(const QString& robot_id) {

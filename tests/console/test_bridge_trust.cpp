@@ -21,6 +21,7 @@
 
 #include "clickgo/console/dds_bridge.hpp"
 #include "clickgo/console/robot_trust.hpp"
+#include "clickgo/core/robot_config.hpp"
 #include "clickgo/transport/node.hpp"
 
 using namespace clickgo;
@@ -351,4 +352,50 @@ TEST(BridgeTrust, WithSecurityTheRobotsOwnCertificateAnnouncesIt) {
     bridge.stop();
   }
   std::filesystem::remove_all(dir);
+}
+
+TEST(BridgeTrust, TheRobotsDescriptionHeardBeforeItsAnnouncementIsNotLost) {
+  // The description is written once (transient local): a console whose robot node hears it
+  // before the discovery node hears the announcement must still show it, and only the
+  // announcer's.
+  const int domain = privateDomain(19);
+  const std::string robot_id = "early" + std::to_string(::getpid());
+  Publisher robot(domain, robot_id, "robot-P", kRobotIds, 0.0);
+  Publisher rogue(domain, robot_id, "rogue-Q", kRogueIds, 0.0);
+  auto describe = [&](Publisher& p, const std::string& name) {
+    auto w = p.node.createWriter<transport::RobotDescription>();
+    transport::RobotDescription d;
+    d.robot_id = robot_id;
+    d.robot = core::loadRobotConfig(std::string(CLICKGO_TEST_RESOURCE_DIR) + "/robots/webot.yaml");
+    d.robot.name = name;
+    w->write(d);
+    return w;
+  };
+  auto rogue_description = describe(rogue, "rogue");
+  auto robot_description = describe(robot, "robot");
+
+  BridgeOptions bo;
+  bo.domain_id = domain;
+  bo.robot_id = robot_id;
+  bo.loopback_only = true;
+  DdsBridge::Threaded bridge(bo);
+  QObject ctx;
+  Received got;
+  got.attach(bridge.bridge(), &ctx);
+  std::vector<std::string> descriptions;
+  QObject::connect(
+      bridge.bridge(), &DdsBridge::robotDescription, &ctx,
+      [&](const transport::RobotDescription& d) { descriptions.push_back(d.robot.name); });
+  bridge.start();
+  spinUntil([] { return false; }, 2.0);  // both descriptions heard, no announcement yet
+  EXPECT_TRUE(descriptions.empty());
+  robot.announce = robot.node.createWriter<transport::RobotAnnouncement>();
+  transport::RobotAnnouncement a;
+  a.robot_id = robot_id;
+  robot.announce->write(a);
+  ASSERT_TRUE(spinUntil([&] { return !descriptions.empty(); }, 10.0))
+      << "the description heard before the announcement was lost";
+  spinUntil([] { return false; }, 0.5);
+  EXPECT_EQ(descriptions, std::vector<std::string>{"robot"});
+  bridge.stop();
 }

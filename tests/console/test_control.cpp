@@ -400,10 +400,15 @@ TEST(ControlWindow, TheWindowSaysWhoDrivesAndTakeControlAsksForIt) {
   QApplication::processEvents();
   QPushButton* take = w.takeControlButton();
   ASSERT_NE(take, nullptr);
-  EXPECT_EQ(take->shortcut(), QKeySequence(Qt::CTRL | Qt::Key_T));
   EXPECT_TRUE(take->text().contains("Ctrl+T"));
   EXPECT_TRUE(plain(w.controlLabel()->text()).startsWith("You are driving"));
   EXPECT_FALSE(take->isEnabled());
+  {
+    QSignalSpy none(&r.vm, &ConsoleViewModel::controlCommand);
+    QKeyEvent ctrl_t(QEvent::KeyPress, Qt::Key_T, Qt::ControlModifier);
+    QApplication::sendEvent(w.videoView(), &ctrl_t);
+    EXPECT_EQ(none.count(), 0);  // driving already
+  }
   watch(r);
   QApplication::processEvents();
   EXPECT_TRUE(plain(w.controlLabel()->text())
@@ -429,6 +434,13 @@ TEST(ControlWindow, TheWindowSaysWhoDrivesAndTakeControlAsksForIt) {
   take->click();
   ASSERT_EQ(ctl.count(), 2);
   EXPECT_EQ(commandsOf(ctl)[1], Command::take_control);
+  // Ctrl+T through the window's key handling does the same (once per press).
+  QKeyEvent ctrl_t(QEvent::KeyPress, Qt::Key_T, Qt::ControlModifier);
+  QApplication::sendEvent(w.videoView(), &ctrl_t);
+  QKeyEvent ctrl_t_repeat(QEvent::KeyPress, Qt::Key_T, Qt::ControlModifier, QString(), true);
+  QApplication::sendEvent(w.videoView(), &ctrl_t_repeat);
+  ASSERT_EQ(ctl.count(), 3);
+  EXPECT_EQ(commandsOf(ctl)[2], Command::take_control);
   // Nobody driving: the button stays.
   r.vm.onNavStatus(test::statusWith("", ""));
   QApplication::processEvents();

@@ -368,7 +368,7 @@ TEST(ViewModel, KeyboardFloorCursorBelongsToClickMode) {
   r.vm.hoverAt(r.pixelOf(2.5, 0.5));
   EXPECT_FALSE(r.vm.floorCursor());
   EXPECT_FALSE(r.vm.videoOverlays().keyboard_cursor);
-  // Esc removes the cursor and, as SPEC §4 says, cancels the goal.
+  // Esc removes the cursor and cancels the goal.
   ASSERT_TRUE(r.vm.moveFloorCursor(0, 0));
   ctl.clear();
   r.vm.escape();
@@ -535,7 +535,7 @@ TEST(ViewModel, RobotIdFromTheCommandLineWinsOverTheLastRobot) {
   vm.tick();
   EXPECT_EQ(connect_to.count(), 0);
   EXPECT_EQ(vm.connectedRobotId(), "cli-robot");
-  // Without a preference, the first robot announced is taken at once (SPEC §4).
+  // Without a preference, the first robot announced is taken at once.
   ConsoleViewModel fresh([&t] { return t; });
   QSignalSpy fresh_connect(&fresh, &ConsoleViewModel::connectRobot);
   fresh.setPreferredRobot("");

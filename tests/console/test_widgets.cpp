@@ -350,7 +350,7 @@ TEST(MainWindow, ShiftArrowsMoveTheFloorCursorAndEnterSendsTheGoal) {
   key(QEvent::KeyPress, Qt::Key_Enter, Qt::KeypadModifier);
   EXPECT_EQ(goals.count(), 1);
   EXPECT_TRUE(r.vm.floorCursor());
-  // Plain arrows still drive (SPEC §4) and take the cursor away.
+  // Plain arrows still drive and take the cursor away.
   key(QEvent::KeyPress, Qt::Key_Up, Qt::NoModifier);
   EXPECT_EQ(r.vm.mode(), Mode::joystick);
   EXPECT_FALSE(r.vm.floorCursor());

@@ -18,6 +18,7 @@
 #include <atomic>
 #include <deque>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -112,9 +113,12 @@ class DdsBridge : public QObject {
   struct RobotLink;
   void disconnectRobot();
   /// @brief Whether a sample of `topic` in robot_id's partition comes from robot_id's
-  /// announcer; counts (and reports) the ones that do not. Called on DDS threads.
+  /// announcer; counts (and reports) the ones that do not. Before robot_id is announced
+  /// nothing is believed; a description (sent once) is then kept by sender in case its
+  /// announcement comes next. Called on DDS threads.
   bool fromRobot(transport::TopicId topic, const std::string& robot_id,
-                 const transport::Sender& sender);
+                 const transport::Sender& sender,
+                 const transport::RobotDescription* pending = nullptr);
   void onAnnouncement(const transport::RobotAnnouncement& a, const transport::Sender& sender);
 
   BridgeOptions options_;
@@ -137,6 +141,10 @@ class DdsBridge : public QObject {
   std::deque<std::pair<std::uint64_t, double>> sent_hb_;
   RobotAnnouncers announcers_;
   std::string own_participant_;  ///< of the robot node
+  std::string link_robot_id_;    ///< the connected robot
+  /// Descriptions heard in the robot's partition before its announcement, by participant.
+  std::map<std::string, transport::RobotDescription> pending_descriptions_;
+  static constexpr std::size_t kPendingKept = 8;
   static constexpr std::size_t kTopics = 11;
   std::array<std::uint64_t, kTopics> ignored_{};
   std::array<double, kTopics> ignored_reported_s_{};

@@ -201,7 +201,7 @@ class ConsoleViewModel : public QObject {
   double floorCursorTurnDeg() const { return cursor_m_ ? cursor_turn_deg_ : 0.0; }
   /// @brief Removes the floor cursor. @return true if there was one.
   bool removeFloorCursor();
-  /// @brief Esc: removes the floor cursor and cancels the goal (SPEC: Esc cancels).
+  /// @brief Esc: removes the floor cursor and cancels the goal.
   void escape();
   void keyPressed(DriveKey key);
   void keyReleased(DriveKey key);

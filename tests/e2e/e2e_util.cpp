@@ -78,6 +78,27 @@ Child::~Child() {
   }
 }
 
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+std::optional<std::size_t> waitForText(const std::string& path, const std::string& text,
+                                       double timeout_s, std::size_t from) {
+  const double end = nowS() + timeout_s;
+  do {
+    const std::string content = readFile(path);
+    if (content.size() > from) {
+      const auto pos = content.find(text, from);
+      if (pos != std::string::npos) {
+        return pos + text.size();
+      }
+    }
+    ::usleep(50000);
+  } while (nowS() < end);
+  return std::nullopt;
+}
+
 bool Child::running() {
   if (pid_ <= 0 || reaped_) {
     return false;

@@ -19,6 +19,12 @@ double nowS();
 /// Runs a shell command, returns its stdout (trailing newline removed) and sets *rc.
 std::string run(const std::string& command, int* rc = nullptr);
 bool fileExecutable(const std::string& path);
+/// The whole content of a file ("" if it cannot be read).
+std::string readFile(const std::string& path);
+/// Waits until the file contains text after its first `from` bytes (a process's stdout).
+/// @return the byte offset just past the match, or nullopt after timeout_s.
+std::optional<std::size_t> waitForText(const std::string& path, const std::string& text,
+                                       double timeout_s, std::size_t from = 0);
 
 /// A child process with stdout (and stderr) to files.
 class Child {

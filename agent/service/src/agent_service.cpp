@@ -39,6 +39,7 @@ constexpr double kControlPeriodS = 0.01;   // wall time between control iteratio
 constexpr double kNavPeriodS = 0.05;       // navigation tick (sim time), 20 Hz
 constexpr double kOdomPeriodS = 0.05;      // odometry publication (sim time)
 constexpr double kStatusPeriodS = 0.5;     // nav_status at least at 2 Hz (wall)
+constexpr double kRefusalStatusS = 0.05;   // a refusal's status at most at 20 Hz (wall)
 constexpr double kPathPeriodS = 1.0;       // path at least at 1 Hz (wall)
 constexpr double kHeartbeatPeriodS = 0.1;  // 10 Hz (wall)
 constexpr double kTruthPeriodS = 1.0;      // sim_truth (sim time)
@@ -221,10 +222,26 @@ struct AgentService::Impl {
     double next_wake = last;
     while (running.load()) {
       const double now = steady.now_s();
+      if (now < next_wake) {
+        // Woken early by a goal or a control command: act on it at once, but run a control
+        // cycle early only when it changed something (a stop, an accepted goal...): refused
+        // input, however much of it, costs no extra cycle.
+        std::lock_guard<std::mutex> lock(mutex);
+        act_now = drainInbox() || act_now;
+        if (!act_now) {
+          inbox.wait(next_wake - steady.now_s(), [this] { return !running.load(); });
+          continue;
+        }
+      }
       const double dt_sim = std::min(now - last, kMaxStepS) * options.realtime_factor;
       last = now;
       {
         std::lock_guard<std::mutex> lock(mutex);
+        act_now = false;
+        if (last_iteration_s > 0.0 && control_periods.size() < kMaxPeriodsKept) {
+          control_periods.push_back(now - last_iteration_s);
+        }
+        last_iteration_s = now;
         try {
           iterate(dt_sim);
         } catch (const std::exception& e) {
@@ -234,7 +251,9 @@ struct AgentService::Impl {
           commanded_v = commanded_w = 0.0;
         }
       }
-      next_wake += kControlPeriodS;
+      if (now >= next_wake) {
+        next_wake += kControlPeriodS;
+      }
       if (next_wake < steady.now_s()) {
         next_wake = steady.now_s();  // fell behind: do not try to catch up
       }
@@ -264,8 +283,9 @@ struct AgentService::Impl {
   bool drainInbox() {
     detail::Inbox::Batch batch = inbox.take();
     for (const auto& o : batch.overflow) {
-      refuseCommand(o.topic, core::CommandRefusal::rate_limited,
-                    "more commands than the agent takes (" + std::to_string(o.count) + ")",
+      const bool limited = std::string_view(o.code) == "rate_limited";
+      refuseCommand(o.topic, o.code,
+                    limited ? "more commands than the agent takes" : "this console is not in control of the robot",
                     o.from, 0, o.count);
     }
     if (batch.dropped_other > 0) {
@@ -308,7 +328,6 @@ struct AgentService::Impl {
     last_refusal = code;
     pending_refusal = code;
     pending_refusal_reason = reason;
-    status_dirty = true;
     const bool is_goal = std::string_view(topic) == "clickgo/cmd_goal";
     if (is_goal) {
       goals_refused += count;
@@ -374,6 +393,8 @@ struct AgentService::Impl {
   }
 
   void applyStop() {
+    last_stop_applied_s = steady.now_s();
+    act_now = true;
     supervisor.operatorStop();
     if (core::isGoalPending(controller.status().state)) {
       controller.cancel();
@@ -431,6 +452,7 @@ struct AgentService::Impl {
         break;
     }
     status_dirty = true;
+    act_now = true;
   }
 
   void handleVelocity(const transport::CmdVelocity& c, const Inbound& in) {
@@ -513,6 +535,7 @@ struct AgentService::Impl {
     supervisor.setLink(arbiter.update());
     const std::string holder = arbiter.controllerParticipant();
     if (holder != last_holder) {
+      inbox.setController(holder);
       supervisor.dropJoystick();  // the previous controller's stick drives no more
       if (holder.empty() && core::isGoalDriving(controller.status().state)) {
         controller.suspend("control released");
@@ -582,7 +605,11 @@ struct AgentService::Impl {
         st.reason != last_status.reason || mode != last_mode) {
       status_dirty = true;
     }
-    if (status_dirty || now_wall >= next_status_s) {
+    // A refusal is reported in the next status, at most every kRefusalStatusS (a flood of
+    // refusals must not turn into a flood of statuses).
+    const bool refusal_due = !pending_refusal.empty() && now_wall >= next_refusal_status_s;
+    if (status_dirty || refusal_due || now_wall >= next_status_s) {
+      next_refusal_status_s = now_wall + kRefusalStatusS;
       transport::NavStatus s;
       s.stamp_s = wall.now_s();
       s.goal_id = st.goal_id;
@@ -679,6 +706,7 @@ struct AgentService::Impl {
     s.controller_id = arbiter.controllerName();
     s.consoles = arbiter.consoles();
     s.commands_refused = commands_refused;
+    s.last_stop_applied_s = last_stop_applied_s;
     s.stop_cause = stop_cause;
     s.mode = safety::controlModeName(supervisor.mode());
     s.frames_published = frames_published.load();
@@ -741,6 +769,11 @@ struct AgentService::Impl {
   core::Pose2D last_path_end;
   std::string pending_refusal, pending_refusal_reason, last_refusal;
   std::uint64_t goals_refused = 0, commands_refused = 0;
+  static constexpr std::size_t kMaxPeriodsKept = 200000;
+  std::vector<double> control_periods;  ///< steady seconds between control iterations
+  double last_iteration_s = 0.0, last_stop_applied_s = 0.0;
+  bool act_now = false;  ///< input changed something: run a control cycle now
+  double next_refusal_status_s = 0.0;
   detail::RecentIds goal_ids;
   detail::RefusalLog refusal_log;
   double last_goal_received_s = 0.0, first_motion_after_goal_s = 0.0;
@@ -761,6 +794,12 @@ void AgentService::stop() {
 }
 AgentSnapshot AgentService::snapshot() const {
   return impl_->snapshot();
+}
+std::vector<double> AgentService::takeControlPeriods() {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  std::vector<double> out;
+  out.swap(impl_->control_periods);
+  return out;
 }
 const std::string& AgentService::robotId() const {
   return impl_->robot_id;

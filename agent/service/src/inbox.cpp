@@ -10,9 +10,44 @@ bool Inbox::isStop(const Inbound& in) const {
   return c != nullptr && c->command == transport::CmdControl::Command::stop;
 }
 
+void Inbox::setController(const std::string& participant) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  controller_ = participant;
+}
+
+bool Inbox::countNotInControl(const Inbound& in, PerConsole& pc) const {
+  if (!controller_.empty() && in.from.participant == controller_) {
+    return false;
+  }
+  if (std::holds_alternative<transport::CmdGoal>(in.message)) {
+    ++pc.goals_not_in_control;
+    return true;
+  }
+  if (std::holds_alternative<transport::CmdVelocity>(in.message)) {
+    ++pc.velocity_not_in_control;
+    return true;
+  }
+  if (const auto* c = std::get_if<transport::CmdControl>(&in.message)) {
+    using C = transport::CmdControl::Command;
+    if (c->command != C::stop && c->command != C::take_control &&
+        c->command != C::release_control) {
+      ++pc.controls_not_in_control;
+      return true;
+    }
+  }
+  return false;
+}
+
 void Inbox::post(Inbound in) {
+  // Goals and control commands (a stop above all) are answered at once; velocity and
+  // heartbeats wait for the next control cycle (10 ms), so a flood of them cannot make the
+  // control thread spin.
+  const bool urgent = std::holds_alternative<transport::CmdGoal>(in.message) ||
+                      std::holds_alternative<transport::CmdControl>(in.message) ||
+                      std::holds_alternative<DeadlineMissed>(in.message);
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    urgent_ = urgent_ || urgent;  // a spurious wake-up (item then dropped) is harmless
     if (std::holds_alternative<DeadlineMissed>(in.message)) {
       if (deadline_) {
         return;
@@ -42,6 +77,9 @@ void Inbox::post(Inbound in) {
         it = per_console_.emplace(in.from.participant, PerConsole{}).first;
       }
       PerConsole& pc = it->second;
+      if (countNotInControl(in, pc)) {
+        return;  // counted; refused by the control thread at its next cycle
+      }
       const std::size_t index = items_.size();
       auto replace = [&](std::optional<std::size_t>& slot) {
         if (slot) {
@@ -97,7 +135,9 @@ void Inbox::post(Inbound in) {
       }
     }
   }
-  cv_.notify_all();
+  if (urgent) {
+    cv_.notify_all();
+  }
 }
 
 Inbox::Batch Inbox::take() {
@@ -113,18 +153,23 @@ Inbox::Batch Inbox::take() {
   for (const auto& [participant, pc] : per_console_) {
     transport::Sender from;
     from.participant = participant;
-    if (pc.goals_over > 0) {
-      b.overflow.push_back({from, "clickgo/cmd_goal", pc.goals_over});
-    }
-    if (pc.controls_over > 0) {
-      b.overflow.push_back({from, "clickgo/cmd_control", pc.controls_over});
-    }
+    auto add = [&](const char* topic, const char* code, std::uint64_t n) {
+      if (n > 0) {
+        b.overflow.push_back({from, topic, code, n});
+      }
+    };
+    add("clickgo/cmd_goal", "rate_limited", pc.goals_over);
+    add("clickgo/cmd_control", "rate_limited", pc.controls_over);
+    add("clickgo/cmd_goal", "not_in_control", pc.goals_not_in_control);
+    add("clickgo/cmd_velocity", "not_in_control", pc.velocity_not_in_control);
+    add("clickgo/cmd_control", "not_in_control", pc.controls_not_in_control);
   }
   b.dropped_other = dropped_other_;
   stops_aside_.clear();
   items_.clear();
   per_console_.clear();
   deadline_ = false;
+  urgent_ = false;
   dropped_other_ = 0;
   return b;
 }
@@ -132,7 +177,7 @@ Inbox::Batch Inbox::take() {
 void Inbox::wait(double timeout_s, const std::function<bool()>& stop_waiting) {
   std::unique_lock<std::mutex> lock(mutex_);
   cv_.wait_for(lock, std::chrono::duration<double>(timeout_s > 0.0 ? timeout_s : 0.0), [&] {
-    return !items_.empty() || !stops_aside_.empty() || stop_waiting();
+    return urgent_ || !stops_aside_.empty() || stop_waiting();
   });
 }
 

@@ -9,7 +9,9 @@
 /// caller; at most kConsoles consoles have input queued, a newcomer beyond that only gets its
 /// `stop` through. A `stop` is never dropped: one stop per console is always queued (a second
 /// one before the take would do nothing more), and a stop from a console that finds the
-/// table full is kept aside and taken first.
+/// table full is kept aside and taken first. Goals, velocity and control commands (other
+/// than stop, take_control and release_control) of a console that is not in control are
+/// counted, not queued: the control thread refuses them `not_in_control` by the count.
 
 #include <condition_variable>
 #include <functional>
@@ -44,10 +46,12 @@ struct Inbound {
   double received_wall_s = 0.0;
 };
 
-/// Commands the inbox could not hold: refused `rate_limited` by the caller.
+/// Commands the inbox did not queue: refused by the caller with `code`
+/// (`rate_limited`: more than it holds; `not_in_control`: from a console not in control).
 struct Overflow {
   transport::Sender from;
   const char* topic = "";
+  const char* code = "rate_limited";
   std::uint64_t count = 0;
 };
 
@@ -68,9 +72,12 @@ class Inbox {
   };
   /// Takes everything queued.
   Batch take();
-  /// Waits until something is queued, stop_waiting() is called or timeout_s passes.
+  /// Waits until a goal or control command is queued (velocity and heartbeats wait for the
+  /// next cycle), stop_waiting() holds or timeout_s passes.
   void wait(double timeout_s, const std::function<bool()>& stop_waiting);
   void notify() { cv_.notify_all(); }
+  /// The participant in control now (empty: nobody), set by the control thread.
+  void setController(const std::string& participant);
   /// Items queued now (tests).
   std::size_t size() const;
 
@@ -80,7 +87,12 @@ class Inbox {
     std::size_t goals = 0, controls = 0, rejected = 0;
     bool writer_gone = false;
     std::uint64_t goals_over = 0, controls_over = 0;
+    std::uint64_t goals_not_in_control = 0, velocity_not_in_control = 0,
+                  controls_not_in_control = 0;
   };
+  /// Counts a command of a console not in control instead of queueing it; false when the
+  /// message must be queued (stops, control changes, heartbeats, the controller's input).
+  bool countNotInControl(const Inbound& in, PerConsole& pc) const;
   bool isStop(const Inbound& in) const;
 
   mutable std::mutex mutex_;
@@ -89,6 +101,8 @@ class Inbox {
   std::map<std::string, PerConsole> per_console_;
   std::vector<Inbound> stops_aside_;  ///< at most one per console, kConsoles in all
   bool deadline_ = false;
+  bool urgent_ = false;
+  std::string controller_;  ///< a goal or control command waits: wake the control thread
   std::uint64_t dropped_other_ = 0;
 };
 

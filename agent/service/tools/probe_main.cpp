@@ -16,6 +16,14 @@
 // simulator's ground truth at "arrived": the whole chain of the product (video, click on a
 // frame, pose history, far-goal refinement from later frames, navigation) as the console uses
 // it, which clickgo-bench (no DDS, no JPEG) does not cover.
+//
+//   clickgo-agent-probe --flood [--flood-rate N] [--flood-seconds S]
+//
+// runs only the flood phase: an in-process agent with console A in control, and a second
+// process (this program with --flood-worker) in the robot's partition that writes N samples
+// a second for S seconds (goals, velocity, control commands and heartbeats in turn, as a
+// console not in control). Before and during the flood: the agent's control period (p50,
+// p99, max), the latency of A's stop (sent -> applied by the agent) and this process's RSS.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -377,6 +385,155 @@ void phaseAccuracy(const std::string& robot, const std::string& world_file, int 
   j["time_s_mean"] = mean(time_s);
 }
 
+/// The flooder: a participant that never asked for control writes `rate` samples a second.
+int floodWorker(int domain, const std::string& robot_id, double rate, double seconds) {
+  clickgo::service::ConsoleClientOptions o;
+  o.domain_id = domain;
+  o.robot_id = robot_id;
+  o.client_id = "flood";
+  o.loopback_only = true;
+  o.take_control = false;
+  ConsoleClient client(o);
+  sleepFor(2.0);  // discovery
+  std::printf("flooding\n");
+  std::fflush(stdout);
+  namespace t = clickgo::transport;
+  const double t0 = steadyNow();
+  std::uint64_t n = 0;
+  while (steadyNow() - t0 < seconds) {
+    const auto due = static_cast<std::uint64_t>((steadyNow() - t0) * rate);
+    for (; n < due; ++n) {
+      const double now = ConsoleClient::wallNow();
+      switch (n % 4) {
+        case 0:
+          client.sendGoalRaw(t::CmdGoal{now, 1000000 + n, 1, 320.0, 400.0, false, 0.0});
+          break;
+        case 1:
+          client.sendVelocityRaw(t::CmdVelocity{now, n, 0.3, 0.2, true});
+          break;
+        case 2: {
+          t::CmdControl c;
+          c.stamp_s = now + 1e6;  // far in the future, the largest sequence number
+          c.seq = ~0ull;
+          c.command = t::CmdControl::Command::resume;
+          client.sendControlRaw(c);
+          break;
+        }
+        default: {
+          t::CmdControl c;
+          c.stamp_s = now;
+          c.seq = n;
+          c.command = t::CmdControl::Command::take_control;
+          client.sendControlRaw(c);
+          break;
+        }
+      }
+    }
+    sleepFor(0.001);
+  }
+  std::printf("sent %llu\n", static_cast<unsigned long long>(n));
+  return 0;
+}
+
+struct Window {
+  std::vector<double> periods_s, stop_latencies_s;
+  double rss_max_mb = 0.0;
+};
+
+/// Stops of console A measured over `seconds`: A drives by joystick, stops, and so on.
+void measureWindow(InProcess& run, double seconds, Window& w) {
+  run.agent.takeControlPeriods();
+  const double t0 = steadyNow();
+  while (steadyNow() - t0 < seconds) {
+    run.client.startJoystick(0.2, 0.0);
+    waitUntil([&] { return run.agent.snapshot().commanded_v_mps > 0.05; }, 1.0);
+    run.client.stopJoystick();
+    const double before = run.agent.snapshot().last_stop_applied_s;
+    const double sent = steadyNow();
+    run.client.sendControl(clickgo::transport::CmdControl::Command::stop);
+    if (waitUntil([&] { return run.agent.snapshot().last_stop_applied_s > before; }, 2.0)) {
+      w.stop_latencies_s.push_back(run.agent.snapshot().last_stop_applied_s - sent);
+    } else {
+      w.stop_latencies_s.push_back(std::nan(""));
+    }
+    w.rss_max_mb = std::max(w.rss_max_mb, rssMb(getpid()));
+    sleepFor(0.1);
+  }
+  const auto p = run.agent.takeControlPeriods();
+  w.periods_s.insert(w.periods_s.end(), p.begin(), p.end());
+}
+
+nlohmann::ordered_json windowJson(const Window& w) {
+  nlohmann::ordered_json j;
+  j["control_period_ms_p50"] = 1000.0 * percentile(w.periods_s, 0.5);
+  j["control_period_ms_p99"] = 1000.0 * percentile(w.periods_s, 0.99);
+  j["control_period_ms_max"] = 1000.0 * percentile(w.periods_s, 1.0);
+  j["stops"] = w.stop_latencies_s.size();
+  j["stop_latency_ms_p50"] = 1000.0 * percentile(w.stop_latencies_s, 0.5);
+  j["stop_latency_ms_max"] = 1000.0 * percentile(w.stop_latencies_s, 1.0);
+  j["rss_mb_max"] = w.rss_max_mb;
+  return j;
+}
+
+void phaseFlood(const std::string& robot, const std::string& world, int domain, double rate,
+                double seconds, Figures& fig) {
+  const std::string id = "probeflood" + std::to_string(getpid());
+  InProcess run(inProcessOptions(robot, world, id, domain));
+  clickgo::transport::RobotDescription desc;
+  if (!run.connect(&desc)) {
+    std::cerr << "probe: in-process agent not reachable\n";
+    return;
+  }
+  sleepFor(2.0);  // settle
+  const double rss_before = rssMb(getpid());
+  Window before, during;
+  std::fprintf(stderr, "probe: control period and stop latency without a flood ...\n");
+  measureWindow(run, seconds, before);
+  const std::string bin = selfDir() + "/clickgo-agent-probe";
+  int out[2];
+  if (pipe(out) != 0) {
+    throw std::runtime_error("pipe failed");
+  }
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(out[1], STDOUT_FILENO);
+    execl(bin.c_str(), bin.c_str(), "--flood-worker", "--domain", std::to_string(domain).c_str(),
+          "--robot-id", id.c_str(), "--flood-rate", std::to_string(rate).c_str(),
+          "--flood-seconds", std::to_string(seconds + 1.0).c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(out[1]);
+  FILE* worker = fdopen(out[0], "r");
+  char line[256] = {0};
+  if (worker == nullptr || std::fgets(line, sizeof(line), worker) == nullptr) {
+    throw std::runtime_error("the flood worker did not start");
+  }
+  const auto refused0 = run.agent.snapshot().commands_refused;
+  std::fprintf(stderr, "probe: the same with %.0f samples/s from another participant ...\n",
+               rate);
+  sleepFor(0.5);
+  measureWindow(run, seconds - 0.5, during);
+  std::uint64_t sent = 0;
+  if (std::fgets(line, sizeof(line), worker) != nullptr) {
+    sent = std::strtoull(line + 5, nullptr, 10);
+  }
+  fclose(worker);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  sleepFor(1.0);
+  const auto snap = run.agent.snapshot();
+  auto& j = fig.j["flood"];
+  j["rate_samples_per_s"] = rate;
+  j["seconds"] = seconds;
+  j["samples_sent"] = sent;
+  j["commands_refused"] = snap.commands_refused - refused0;
+  j["controller_after"] = snap.controller_id;
+  j["rss_mb_before"] = rss_before;
+  j["rss_mb_growth_max"] = std::max(before.rss_max_mb, during.rss_max_mb) - rss_before;
+  j["without_flood"] = windowJson(before);
+  j["with_flood"] = windowJson(during);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -387,6 +544,9 @@ int main(int argc, char** argv) {
   int accuracy_trials = 0;
   double realtime_factor = 1.0;
   std::string noise = "realistic";
+  bool flood = false, flood_worker = false;
+  double flood_rate = 20000.0, flood_seconds = 3.0;
+  std::string worker_robot_id;
   CLI::App app{"clickgo-agent-probe: the agent's latency, CPU, memory and video figures"};
   app.add_option("--robot", robot, "Robot file or preset name");
   app.add_option("--world", world, "World file or name");
@@ -402,12 +562,25 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.1, 20.0));
   app.add_option("--noise", noise, "Accuracy phase: simulator and click noise (default realistic)")
       ->check(CLI::IsMember({"ideal", "realistic"}));
+  app.add_flag("--flood", flood,
+               "Only the flood phase: control period, stop latency and RSS under a flood");
+  app.add_option("--flood-rate", flood_rate, "Samples a second of the flood")
+      ->check(CLI::Range(1.0, 200000.0));
+  app.add_option("--flood-seconds", flood_seconds, "Length of the flood")
+      ->check(CLI::Range(1.0, 600.0));
+  app.add_flag("--flood-worker", flood_worker)->group("");  // internal: the flooding process
+  app.add_option("--robot-id", worker_robot_id)->group("");
   CLI11_PARSE(app, argc, argv);
+  if (flood_worker) {
+    return floodWorker(domain, worker_robot_id, flood_rate, flood_seconds);
+  }
   robot = clickgo::service::resolveResource(robot, "robots");
   world = clickgo::service::resolveResource(world, "worlds");
   Figures fig;
   try {
-    if (accuracy_trials > 0) {
+    if (flood) {
+      phaseFlood(robot, world, domain + 3, flood_rate, flood_seconds, fig);
+    } else if (accuracy_trials > 0) {
       phaseAccuracy(robot, world, accuracy_trials, domain + 2, realtime_factor, noise, fig);
     } else {
       phaseProcess(robot, world, seconds, domain, fig);

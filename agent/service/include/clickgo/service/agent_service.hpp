@@ -14,6 +14,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "clickgo/core/types.hpp"
 #include "clickgo/service/agent_options.hpp"
@@ -33,6 +34,7 @@ struct AgentSnapshot {
   std::string controller_id;  ///< name of the console in control, empty when none
   std::size_t consoles = 0;   ///< consoles heard recently
   std::uint64_t commands_refused = 0;
+  double last_stop_applied_s = 0.0;  ///< steady seconds of the last `stop` applied
   std::string stop_cause;
   std::string mode;  ///< "click" or "joystick"
   std::uint64_t frames_published = 0;
@@ -63,6 +65,8 @@ class AgentService {
   void stop();
 
   AgentSnapshot snapshot() const;
+  /// @brief Steady seconds between the control iterations since the last call (figures).
+  std::vector<double> takeControlPeriods();
   const std::string& robotId() const;
   /// @brief A world point's pixel in the true camera now (tests: where to click).
   bool truePixelOf(const Eigen::Vector2d& world_point_m, core::Pixel* pixel) const;

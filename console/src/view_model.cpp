@@ -321,13 +321,17 @@ void ConsoleViewModel::onScan(const transport::Scan& s) {
 
 void ConsoleViewModel::onNavStatus(const transport::NavStatus& s) {
   // A refusal is in the first status after it; the status goes to every console, so it is
-  // shown here only if this console has just sent something.
+  // shown here only when it names this console's participant (or, from an agent that does
+  // not say whose command it refused, when this console has just sent something).
   const bool new_refusal =
       !s.refusal.empty() && (s.goal_id != nav_.goal_id || !has_nav_ || s.refusal != nav_.refusal);
   const ControlState before = controlState();
   nav_ = s;
   has_nav_ = true;
-  if (new_refusal && clock_() - last_sent_s_ <= options_.refusal_own_window_s) {
+  const bool mine = s.refused_participant.empty()
+                        ? clock_() - last_sent_s_ <= options_.refusal_own_window_s
+                        : s.refused_participant == own_participant_.toStdString();
+  if (new_refusal && mine) {
     if (const auto c = core::parseCommandRefusal(s.refusal)) {
       postNotice(commandRefusalWords(*c, controllerName()));
     } else {

@@ -128,9 +128,13 @@ TEST_F(Attacks, ANonControllersGoalVelocityResumeAndModeMoveNothing) {
       << log_.str();
   EXPECT_TRUE(logHas("\"topic\":\"clickgo/cmd_velocity\",\"error\":\"not_in_control\""));
   EXPECT_TRUE(logHas("\"topic\":\"clickgo/cmd_control\",\"error\":\"not_in_control\""));
-  EXPECT_TRUE(b_->waitForStatus([](const NavStatus& s) { return s.refusal == "not_in_control"; },
-                                2.0) ||
-              a_->latestStatus().has_value());
+  // The refusal reaches the consoles, naming whose command it was.
+  const std::string b_id = b_->participantId();
+  EXPECT_TRUE(b_->waitForStatus(
+      [&](const NavStatus& s) {
+        return s.refusal == "not_in_control" && s.refused_participant == b_id;
+      },
+      2.0));
 }
 
 TEST_F(Attacks, AWriterThatJoinsAndLeavesChangesNothing) {

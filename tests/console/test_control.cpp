@@ -300,6 +300,25 @@ TEST(Control, RefusalsInPlainWordsOnlyForThisConsolesCommands) {
   EXPECT_EQ(r.vm.lastNotice(), "-");
 }
 
+TEST(Control, ARefusalNamingAConsoleIsShownOnThatConsoleOnly) {
+  Rig r;
+  auto refused = [&](const std::string& participant) {
+    auto s = test::drivingStatus();
+    s.goal_id = 9;
+    s.refusal = "not_in_control";
+    s.refused_participant = participant;
+    return s;
+  };
+  r.vm.stop();  // this console has just sent something: the timing rule would show it
+  r.vm.showNotice("-");
+  r.vm.onNavStatus(refused(test::kOther));
+  EXPECT_EQ(r.vm.lastNotice(), "-") << "another console's refusal, named as such";
+  r.vm.onNavStatus(test::drivingStatus());
+  r.t_s += 5.0;  // long after the last command: the agent says whose it was
+  r.vm.onNavStatus(refused(test::kSelf));
+  EXPECT_NE(r.vm.lastNotice(), "-");
+}
+
 TEST(Control, EveryCommandRefusalHasWords) {
   using core::CommandRefusal;
   for (CommandRefusal c :

@@ -328,25 +328,29 @@ struct AgentService::Impl {
     last_refusal = code;
     pending_refusal = code;
     pending_refusal_reason = reason;
+    pending_refusal_participant = from.participant;
     const bool is_goal = std::string_view(topic) == "clickgo/cmd_goal";
     if (is_goal) {
       goals_refused += count;
     }
-    const std::string console = arbiter.nameOf(from);
-    const std::uint64_t repeated =
-        refusal_log.admit(from.participant + '|' + topic + '|' + code, steady.now_s(), count);
-    if (repeated == 0) {
-      return;  // said less than a second ago: counted, and reported with the next line
+    detail::RefusalLog::Line line{topic, code, reason, arbiter.nameOf(from), count};
+    line.count = refusal_log.admit(line, steady.now_s());
+    if (line.count > 0) {  // else said less than a second ago: counted, reported later
+      logRefusal(line, goal_id);
     }
-    nlohmann::ordered_json fields{{"topic", topic}, {"error", code}, {"message", reason},
-                                  {"console", console}};
-    if (repeated > 1) {
-      fields["count"] = repeated;
+  }
+
+  void logRefusal(const detail::RefusalLog::Line& line, std::uint64_t goal_id = 0) {
+    nlohmann::ordered_json fields{{"topic", line.topic}, {"error", line.code},
+                                  {"message", line.message}, {"console", line.console}};
+    if (line.count > 1) {
+      fields["count"] = line.count;
     }
     log.write(simulator.time_s(), "command_refused", fields);
-    if (is_goal) {
+    if (line.topic == "clickgo/cmd_goal") {
       log.write(simulator.time_s(), "goal_refused",
-                {{"error", code}, {"message", reason}, {"goal_id", goal_id}, {"console", console}});
+                {{"error", line.code}, {"message", line.message}, {"goal_id", goal_id},
+                 {"console", line.console}});
     }
   }
   void refuseCommand(const char* topic, core::CommandRefusal code, const std::string& reason,
@@ -618,6 +622,7 @@ struct AgentService::Impl {
       if (!pending_refusal.empty()) {
         s.refusal = pending_refusal;
         s.reason = pending_refusal_reason;
+        s.refused_participant = pending_refusal_participant;
       } else if (!stop_cause.empty() && s.reason.empty()) {
         s.reason = "stopped: " + stop_cause;
       }
@@ -654,6 +659,9 @@ struct AgentService::Impl {
         heartbeat_w->write(h);  // one per console, each echoing that console's last one
       }
       next_heartbeat_s = now_wall + kHeartbeatPeriodS;
+    }
+    for (const auto& line : refusal_log.flush(steady.now_s())) {
+      logRefusal(line);  // refusals held back by the once-a-second rule
     }
     if (t >= next_truth_s) {
       logTruth();
@@ -767,7 +775,7 @@ struct AgentService::Impl {
   std::string last_holder;  ///< participant in control at the last cycle
   std::size_t last_path_size = 0;
   core::Pose2D last_path_end;
-  std::string pending_refusal, pending_refusal_reason, last_refusal;
+  std::string pending_refusal, pending_refusal_reason, pending_refusal_participant, last_refusal;
   std::uint64_t goals_refused = 0, commands_refused = 0;
   static constexpr std::size_t kMaxPeriodsKept = 200000;
   std::vector<double> control_periods;  ///< steady seconds between control iterations

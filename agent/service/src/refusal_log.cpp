@@ -15,24 +15,42 @@ bool RecentIds::insert(std::uint64_t id) {
   return true;
 }
 
-std::uint64_t RefusalLog::admit(const std::string& kind, double now_s, std::uint64_t count) {
+std::uint64_t RefusalLog::admit(const Line& line, double now_s) {
+  const std::string kind = line.console + '|' + line.topic + '|' + line.code;
   auto it = kinds_.find(kind);
   if (it == kinds_.end()) {
     if (kinds_.size() >= max_kinds_) {
       kinds_.clear();  // a flood of kinds: start again rather than grow
     }
-    kinds_.emplace(kind, Entry{now_s, 0});
-    return count;
+    Entry e;
+    e.last_line_s = now_s;
+    e.held = line;
+    e.held.count = 0;
+    kinds_.emplace(kind, std::move(e));
+    return line.count;
   }
   Entry& e = it->second;
-  e.held += count;
+  const std::uint64_t held = e.held.count + line.count;
+  e.held = line;
   if (now_s - e.last_line_s < period_s_) {
+    e.held.count = held;
     return 0;
   }
-  const std::uint64_t n = e.held;
-  e.held = 0;
+  e.held.count = 0;
   e.last_line_s = now_s;
-  return n;
+  return held;
+}
+
+std::vector<RefusalLog::Line> RefusalLog::flush(double now_s) {
+  std::vector<Line> out;
+  for (auto& [kind, e] : kinds_) {
+    if (e.held.count > 0 && now_s - e.last_line_s >= period_s_) {
+      out.push_back(e.held);
+      e.held.count = 0;
+      e.last_line_s = now_s;
+    }
+  }
+  return out;
 }
 
 }  // namespace clickgo::service::detail

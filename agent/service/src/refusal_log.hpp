@@ -9,6 +9,7 @@
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
+#include <vector>
 
 namespace clickgo::service::detail {
 
@@ -26,19 +27,27 @@ class RecentIds {
   std::unordered_set<std::uint64_t> set_;
 };
 
-/// @brief One log line per kind of refusal (console, topic, code) per second at most.
+/// @brief One log line per kind of refusal (console, topic, code) per second at most; what
+/// is held back is reported with a count, by the next line of its kind or by flush().
 class RefusalLog {
  public:
+  /// The line of a kind: what the caller logs.
+  struct Line {
+    std::string topic, code, message, console;
+    std::uint64_t count = 0;
+  };
   explicit RefusalLog(double period_s = 1.0, std::size_t max_kinds = 1024)
       : period_s_(period_s), max_kinds_(max_kinds) {}
-  /// @brief `count` refusals of `kind` at now_s. Returns how many to report in a line now
-  /// (these and the ones held back since the last line), or 0 to stay quiet.
-  std::uint64_t admit(const std::string& kind, double now_s, std::uint64_t count = 1);
+  /// @brief `count` refusals of this kind at now_s. Returns how many to report in a line
+  /// now (these and the ones held back since the last line), or 0 to stay quiet.
+  std::uint64_t admit(const Line& line, double now_s);
+  /// @brief The kinds with refusals held back for a period or longer, to be logged now.
+  std::vector<Line> flush(double now_s);
 
  private:
   struct Entry {
     double last_line_s = 0.0;
-    std::uint64_t held = 0;
+    Line held;  ///< count = refusals held back
   };
   double period_s_;
   std::size_t max_kinds_;

@@ -358,6 +358,7 @@ void toIdl(const NavStatus& in, m::NavStatus* out) {
   setText(out->mode(), core::controlModeName(in.mode));
   setText(out->controller_id(), in.controller_id);
   setText(out->controller_participant(), in.controller_participant);
+  setText(out->refused_participant(), in.refused_participant);
 }
 
 void fromIdl(const m::NavStatus& in, NavStatus* out) {
@@ -372,6 +373,7 @@ void fromIdl(const m::NavStatus& in, NavStatus* out) {
   out->mode = core::parseControlMode(in.mode().c_str()).value_or(core::ControlMode::click);
   out->controller_id = text(in.controller_id());
   out->controller_participant = text(in.controller_participant());
+  out->refused_participant = text(in.refused_participant());
 }
 
 bool withinLimits(const m::NavStatus& in, std::string* why) {

@@ -28,7 +28,8 @@ struct Sender {
   /// participant share it (a console's heartbeats and commands, an agent's streams).
   std::string participant;
   /// With DDS Security: the certificate subject of that participant as its identity token
-  /// names it (RFC 2253 form, "CN=op1,O=ClickGo"); empty without security.
+  /// names it (Fast DDS 2.9 gives OpenSSL's one-line form, "/O=ClickGo/CN=op1"); empty
+  /// without security.
   std::string subject;
   bool operator==(const Sender& o) const { return participant == o.participant; }
   bool operator!=(const Sender& o) const { return !(*this == o); }
@@ -95,6 +96,8 @@ struct NavStatus {
   /// Sender::participant of the console in control (empty when none): names can repeat,
   /// this cannot; a console compares it with its own Node::participantId().
   std::string controller_participant;
+  /// With refusal: Sender::participant of the console whose command was refused.
+  std::string refused_participant;
 };
 
 /// clickgo/path: the planned path (odometry frame).

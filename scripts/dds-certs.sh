@@ -175,7 +175,9 @@ allow_rules() {  # $1 = agent|console, $2 = robot ids
   local domains='<domains><id_range><min>0</min><max>232</max></id_range></domains>'
   local pub sub
   if [[ "$1" == agent ]]; then
-    pub="$(criteria publish robots "")"; sub=""
+    # An agent also reads clickgo/robots: it refuses to start when another agent already
+    # announces its robot id.
+    pub="$(criteria publish robots "")"; sub="$(criteria subscribe robots "")"
   else
     pub=""; sub="$(criteria subscribe robots "")"
   fi

@@ -14,13 +14,14 @@ target_link_libraries(clickgo-test-console PRIVATE clickgo::agent_client clickgo
 
 # A real agent (in-process service, and the real binary) and a real client on private domains.
 add_executable(test_agent_dds test_agent_dds.cpp test_agent_process.cpp test_attacks.cpp
-  agent_test_util.cpp)
+  test_agent_security.cpp agent_test_util.cpp)
 target_link_libraries(test_agent_dds PRIVATE clickgo::agent_service clickgo::agent_client
   clickgo_test_process GTest::gtest_main clickgo_warnings)
 target_compile_definitions(test_agent_dds PRIVATE
   CLICKGO_AGENT_BIN="$<TARGET_FILE:clickgo-agent>"
   CLICKGO_TEST_CONSOLE_BIN="$<TARGET_FILE:clickgo-test-console>"
-  CLICKGO_TEST_RESOURCES="${CLICKGO_RESOURCE_DIR}")
+  CLICKGO_TEST_RESOURCES="${CLICKGO_RESOURCE_DIR}"
+  CLICKGO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(test_agent_dds clickgo-agent clickgo-test-console)
 gtest_discover_tests(test_agent_dds DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "SKIP_DEFAULT_XML=1" RUN_SERIAL TRUE TIMEOUT 240)

@@ -214,8 +214,8 @@ TEST_F(Security, OnlyAnAgentMayAnnounceARobot) {
   // And the reverse: an agent does not command a robot, not even itself.
   EXPECT_THROW(agent.createWriter<CmdGoal>(), TransportError);
   EXPECT_THROW(agent.createWriter<CmdVelocity>(), TransportError);
-  EXPECT_THROW(agent.createReader<RobotAnnouncement>(ReaderCallbacks<RobotAnnouncement>{}),
-               TransportError);
+  // It reads the announcements (it will not start beside another agent of its id).
+  EXPECT_NO_THROW(agent.createReader<RobotAnnouncement>(ReaderCallbacks<RobotAnnouncement>{}));
 }
 
 TEST_F(Security, AnUnauthenticatedParticipantNeitherSeesNorDrives) {

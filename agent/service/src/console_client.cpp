@@ -26,6 +26,7 @@ ConsoleClient::ConsoleClient(const ConsoleClientOptions& options)
   n.robot_id = options.robot_id;
   n.participant_name = options.client_id;
   n.loopback_only = options.loopback_only;
+  n.security_dir = options.security_dir;
   n.lease_duration_s = options.lease_duration_s;
   node_ = std::make_unique<transport::Node>(n);
   goal_w_ = node_->createWriter<transport::CmdGoal>();

@@ -27,6 +27,7 @@ struct ConsoleClientOptions {
   std::string robot_id;
   std::string client_id = "test-console";
   bool loopback_only = false;
+  std::string security_dir;  ///< DDS Security files of this console's identity; empty = off
   double lease_duration_s = 2.0;
   double heartbeat_period_s = 0.1;
   /// Send take_control once when the robot is first heard (as the console does).

@@ -205,4 +205,21 @@ std::optional<LogEvent> JsonLogFollower::lastTruth(double before_s) const {
   return best;
 }
 
+std::optional<std::string> whyNotRunnable(const std::string& agent_path) {
+  if (!fileExecutable(agent_path)) {
+    return agent_path + " is not built (the console end-to-end test needs the agent)";
+  }
+  for (const char* tool : {"xdotool", "import"}) {
+    int rc = 0;
+    run(std::string("command -v ") + tool + " >/dev/null", &rc);
+    if (rc != 0) {
+      return std::string(tool) + " is not installed (scripts/deps.txt)";
+    }
+  }
+  if (std::getenv("DISPLAY") == nullptr) {
+    return std::string("no X display (run under xvfb-run, as ctest does)");
+  }
+  return std::nullopt;
+}
+
 }  // namespace clickgo::e2e

@@ -19,6 +19,9 @@ double nowS();
 /// Runs a shell command, returns its stdout (trailing newline removed) and sets *rc.
 std::string run(const std::string& command, int* rc = nullptr);
 bool fileExecutable(const std::string& path);
+/// Why an end-to-end test cannot run here (the agent at agent_path not built, xdotool or
+/// ImageMagick's import missing, no X display), or nullopt when it can (exit 77 = skipped).
+std::optional<std::string> whyNotRunnable(const std::string& agent_path);
 /// The whole content of a file ("" if it cannot be read).
 std::string readFile(const std::string& path);
 /// Waits until the file contains text after its first `from` bytes (a process's stdout).

@@ -332,21 +332,8 @@ TEST(ConsoleEndToEnd, ClickOnTheMarkArrivesKeysDriveKillStops) {
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
-  if (!clickgo::e2e::fileExecutable(agentPath())) {
-    std::printf("SKIPPED: %s is not built (the console end-to-end test needs the agent)\n",
-                agentPath().c_str());
-    return 77;
-  }
-  for (const char* tool : {"xdotool", "import"}) {
-    int rc = 0;
-    run(std::string("command -v ") + tool + " >/dev/null", &rc);
-    if (rc != 0) {
-      std::printf("SKIPPED: %s is not installed (scripts/deps.txt)\n", tool);
-      return 77;
-    }
-  }
-  if (std::getenv("DISPLAY") == nullptr) {
-    std::printf("SKIPPED: no X display (run under xvfb-run, as ctest does)\n");
+  if (const auto skip = clickgo::e2e::whyNotRunnable(agentPath())) {
+    std::printf("SKIPPED: %s\n", skip->c_str());
     return 77;
   }
   return RUN_ALL_TESTS();

@@ -180,7 +180,6 @@ void DdsBridge::disconnectRobot() {
   std::lock_guard<std::mutex> lock(mutex_);
   pending_frame_.reset();
   hb_.reset();
-  sent_hb_.clear();
   own_participant_.clear();
   link_robot_id_.clear();
   pending_descriptions_.clear();
@@ -341,10 +340,7 @@ void DdsBridge::connectRobot(const QString& robot_id) {
         std::lock_guard<std::mutex> lock(mutex_);
         // The robot sends one heartbeat per console it hears; only the ones answering ours
         // are about our link (the others echo another console's stamps).
-        const bool ours = std::any_of(sent_hb_.begin(), sent_hb_.end(), [&](const auto& e) {
-          return e.first == m.echo_seq && e.second == m.echo_send_stamp_s;
-        });
-        if (!ours) {
+        if (!hb_.answersOurs(m)) {
           return;
         }
         sample = hb_.onReceive(m, clock_());
@@ -415,10 +411,6 @@ void DdsBridge::sendHeartbeat() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     hb = hb_.makeHeartbeat(clock_());
-    sent_hb_.emplace_back(hb.seq, hb.send_stamp_s);
-    while (sent_hb_.size() > transport::HeartbeatExchange::kSentKept) {
-      sent_hb_.pop_front();
-    }
   }
   link_->heartbeat_out->write(hb);
 }

@@ -89,4 +89,10 @@ TEST(HeartbeatExchange, AForgedEchoDoesNotMoveTheClock) {
   EXPECT_FALSE(agent.onReceive(forged, 100.2));  // already echoed once
   EXPECT_NEAR(agent.sync().offsetS(), offset, 1e-9);
   EXPECT_NEAR(agent.sync().rttS(), 0.020, 1e-9);
+  // What answers which exchange: ours, another exchange's, none.
+  EXPECT_TRUE(agent.answersOurs(c1));
+  forged.echo_seq = 99;
+  EXPECT_FALSE(agent.answersOurs(forged));
+  forged.echo_seq = 0;
+  EXPECT_FALSE(agent.answersOurs(forged));
 }

@@ -81,14 +81,17 @@ std::optional<LinkSample> HeartbeatExchange::onReceive(const Heartbeat& hb, doub
   if (hb.echo_seq == 0 || hb.echo_seq == last_echo_seq_) {
     return std::nullopt;
   }
-  const auto it = std::find_if(sent_.begin(), sent_.end(), [&](const auto& s) {
-    return s.first == hb.echo_seq && s.second == hb.echo_send_stamp_s;
-  });
-  if (it == sent_.end()) {
+  if (!answersOurs(hb)) {
     return std::nullopt;
   }
   last_echo_seq_ = hb.echo_seq;
   return sync_.add(hb.echo_send_stamp_s, hb.echo_receive_stamp_s, hb.send_stamp_s, now_s);
+}
+
+bool HeartbeatExchange::answersOurs(const Heartbeat& hb) const {
+  return hb.echo_seq != 0 && std::any_of(sent_.begin(), sent_.end(), [&](const auto& s) {
+           return s.first == hb.echo_seq && s.second == hb.echo_send_stamp_s;
+         });
 }
 
 std::optional<double> HeartbeatExchange::peerSendStamp() const {
@@ -99,6 +102,7 @@ std::optional<double> HeartbeatExchange::peerSendStamp() const {
 }
 
 void HeartbeatExchange::reset() {
+  sent_.clear();
   have_peer_ = false;
   peer_seq_ = 0;
   peer_send_s_ = 0.0;

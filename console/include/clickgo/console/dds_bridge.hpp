@@ -138,7 +138,6 @@ class DdsBridge : public QObject {
   transport::HeartbeatExchange hb_;
   /// (seq, send stamp) of our recent heartbeats: the robot answers every console, and only
   /// its answers to ours go into hb_.
-  std::deque<std::pair<std::uint64_t, double>> sent_hb_;
   RobotAnnouncers announcers_;
   std::string own_participant_;  ///< of the robot node
   std::string link_robot_id_;    ///< the connected robot

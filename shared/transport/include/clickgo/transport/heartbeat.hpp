@@ -59,11 +59,15 @@ class HeartbeatExchange {
   /// @brief A heartbeat of the peer, received at local time now_s. Returns a sample when it
   /// echoes one of ours not echoed before.
   std::optional<LinkSample> onReceive(const Heartbeat& hb, double now_s);
+  /// @brief hb echoes one of the last kSentKept heartbeats this exchange made (a peer that
+  /// answers several exchanges, as the agent answers every console, sends the others'
+  /// too: they are not about this link).
+  bool answersOurs(const Heartbeat& hb) const;
   const ClockSync& sync() const { return sync_; }
   const std::string& name() const { return name_; }
   /// @brief Send stamp (peer clock) of the peer's last heartbeat; nullopt before one.
   std::optional<double> peerSendStamp() const;
-  /// @brief Forgets the peer (a new link): echo state and clock samples.
+  /// @brief Forgets the peer (a new link): what was sent, echo state and clock samples.
   void reset();
   static constexpr std::size_t kSentKept = 32;
 

@@ -7,6 +7,7 @@ add_library(clickgo_core STATIC
   src/projection.cpp
   src/goal_check.cpp
   src/states.cpp
+  src/hardware_config.cpp
   src/yaml_reader.cpp
   src/robot_config.cpp)
 add_library(clickgo::core ALIAS clickgo_core)

@@ -14,6 +14,7 @@ add_executable(test_core
   test_overlay.cpp
   test_goal_check.cpp
   test_config.cpp
+  test_hardware_config.cpp
   test_presets.cpp
   test_independent.cpp)
 target_link_libraries(test_core PRIVATE clickgo_core_test_support GTest::gtest_main

@@ -6,6 +6,9 @@ add_library(clickgo_agent_service STATIC
   src/control_arbiter.cpp
   src/inbox.cpp
   src/refusal_log.cpp
+  src/video_encoder.cpp
+  src/telemetry.cpp
+  src/setup.cpp
   src/json_log.cpp
   src/validation.cpp)
 add_library(clickgo::agent_service ALIAS clickgo_agent_service)
@@ -13,7 +16,7 @@ target_include_directories(clickgo_agent_service
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(clickgo_agent_service
-  PUBLIC clickgo::core clickgo::transport clickgo::safety
+  PUBLIC clickgo::core clickgo::transport clickgo::safety clickgo::hardware
   PRIVATE clickgo::sim clickgo::nav CLI11::CLI11 nlohmann_json::nlohmann_json
           spdlog::spdlog Threads::Threads ${OpenCV_LIBS} clickgo_warnings)
 target_compile_definitions(clickgo_agent_service PRIVATE

@@ -14,7 +14,7 @@ target_link_libraries(clickgo-test-console PRIVATE clickgo::agent_client clickgo
 
 # A real agent (in-process service, and the real binary) and a real client on private domains.
 add_executable(test_agent_dds test_agent_dds.cpp test_agent_process.cpp test_attacks.cpp
-  test_agent_security.cpp agent_test_util.cpp)
+  test_agent_security.cpp test_agent_hardware.cpp agent_test_util.cpp)
 target_link_libraries(test_agent_dds PRIVATE clickgo::agent_service clickgo::agent_client
   clickgo_test_process GTest::gtest_main clickgo_warnings)
 target_compile_definitions(test_agent_dds PRIVATE

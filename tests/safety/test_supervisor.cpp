@@ -28,12 +28,16 @@ class SupervisorTest : public ::testing::Test {
   double consoleNow() const { return wall_.now_s() + kConsoleOffset; }
 
   /// Advances time in 10 ms steps: scans at 10 Hz, heartbeats at 10 Hz (when alive).
-  void run(double duration_s, bool console_alive = true, bool lidar_alive = true) {
+  void run(double duration_s, bool console_alive = true, bool lidar_alive = true,
+           bool odometry_alive = true) {
     const int n = static_cast<int>(duration_s / 0.01 + 0.5);
     for (int i = 0; i < n; ++i) {
       clock_.advance(0.01);
       wall_.advance(0.01);
       ++ticks_;
+      if (odometry_alive) {
+        sup_.onOdometry();  // 100 Hz
+      }
       if (lidar_alive && ticks_ % 10 == 0) {
         sup_.onScan(test::emptyScan(clock_.now_s()));
       }
@@ -230,6 +234,26 @@ TEST_F(SupervisorTest, StaleLidarStopsWithAReason) {
   ASSERT_GT(stopped_after, 0.0);
   EXPECT_LE(stopped_after, 0.5 + 0.1);  // last scan up to 0.1 s before
   EXPECT_EQ(out.stop_cause, "lidar_stale");
+}
+
+TEST_F(SupervisorTest, StaleOdometryStopsWithAReason) {
+  run(0.2);
+  joystick(0.3, 0.0);
+  run(0.05);
+  ASSERT_GT(sup_.update(0.0, 0.0, false).v_mps, 0.0);
+  // Odometry falls silent: after 0.25 s the robot is held at zero, whatever is asked.
+  SafetyOutput out;
+  for (int i = 0; i < 6; ++i) {
+    joystick(0.3, 0.0);
+    run(0.05, true, true, /*odometry_alive=*/false);
+    out = sup_.update(0.3, 0.0, true);
+  }
+  EXPECT_EQ(out.v_mps, 0.0);
+  EXPECT_EQ(out.stop_cause, "odometry_stale");
+  // It comes back: motion is allowed again.
+  joystick(0.3, 0.0);
+  run(0.05);
+  EXPECT_GT(sup_.update(0.0, 0.0, false).v_mps, 0.0);
 }
 
 TEST_F(SupervisorTest, JoystickPushedAtAWallStops) {

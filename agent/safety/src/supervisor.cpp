@@ -12,7 +12,8 @@ Supervisor::Supervisor(const agent::Clock& clock, core::Polygon2D footprint_m,
       config_(config),
       governor_(std::move(footprint_m), config.governor),
       watchdog_(config.command_timeout_s),
-      lidar_(config.lidar_stale_s) {}
+      lidar_(config.lidar_stale_s),
+      odometry_(config.odometry_stale_s) {}
 
 void Supervisor::onCommandDeadlineMissed() {
   if (joystick_) {
@@ -124,6 +125,11 @@ SafetyOutput Supervisor::update(double nav_v_mps, double nav_w_radps, bool goal_
   const double sensor_now = sensor_.now_s();
   if (lidar_.stale(sensor_now) && (v != 0.0 || w != 0.0 || goal_active)) {
     cause = "lidar_stale";
+    v = 0.0;
+    w = 0.0;
+  }
+  if (odometry_.stale(sensor_now) && (v != 0.0 || w != 0.0 || goal_active)) {
+    cause = "odometry_stale";  // no idea where the robot is: stand still
     v = 0.0;
     w = 0.0;
   }

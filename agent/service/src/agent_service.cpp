@@ -20,10 +20,14 @@
 #include "clickgo/safety/supervisor.hpp"
 #include "clickgo/service/control_arbiter.hpp"
 #include "clickgo/service/validation.hpp"
+#include "clickgo/hardware/hardware_driver.hpp"
 #include "clickgo/sim/simulator.hpp"
 #include "clickgo/transport/node.hpp"
 #include "inbox.hpp"
 #include "json_log.hpp"
+#include "setup.hpp"
+#include "telemetry.hpp"
+#include "video_encoder.hpp"
 #include "refusal_log.hpp"
 
 namespace clickgo::service {
@@ -47,28 +51,25 @@ constexpr double kMaxStepS = 0.05;         // a stalled loop never jumps further
 
 using detail::Inbound;
 
-sim::SimOptions simOptions(const AgentOptions& o) {
-  sim::SimOptions s;
-  s.noise = sim::parseNoiseKind(o.sim_noise);
-  s.seed = o.sim_seed;
-  return s;
-}
-
-
 }  // namespace
 
 struct AgentService::Impl {
-  Impl(const AgentOptions& o, std::ostream& out)
+  Impl(const AgentOptions& o, std::ostream& out, hardware::HardwareParts parts)
       : options(o),
         log(out, o.log_json),
         robot(core::loadRobotConfig(o.robot_file)),
-        world(sim::loadWorld(o.world_file)),
-        simulator(world, robot, simOptions(o)),
-        controller(simulator.clock(), robot, nav::ControllerConfig{navigatorConfig(o)}),
-        supervisor(steady, robot.footprint_m, safetyConfig(robot), &simulator.clock()),
+        driver_owner(parts.base ? detail::makeHardware(std::move(parts), wall)
+                                : detail::makeSimulator(o, robot)),
+        driver(*driver_owner),
+        sim(dynamic_cast<agent::SimulationControl*>(driver_owner.get())),
+        hw(dynamic_cast<hardware::HardwareDriver*>(driver_owner.get())),
+        sensor_clock(sim != nullptr ? sim->clock() : static_cast<const agent::Clock&>(wall)),
+        start_wall_s(wall.now_s()),
+        controller(sensor_clock, robot, detail::controllerConfig(o)),
+        supervisor(steady, robot.footprint_m, detail::safetyConfig(robot), &sensor_clock),
         robot_id(o.robot_id.empty() ? robot.name : o.robot_id),
         arbiter(steady, wall, robot_id),
-        node(nodeOptions(o, robot_id)) {
+        node(detail::nodeOptions(o, robot_id)) {
     controller.setStateCallback([this](const nav::NavStatusInfo& s) { onNavState(s); });
     createEndpoints();
   }
@@ -83,32 +84,15 @@ struct AgentService::Impl {
     heartbeat_r.reset();
   }
 
-  static nav::ControllerConfig navigatorConfig(const AgentOptions& o) {
-    nav::ControllerConfig c;
-    c.navigator_ini = o.navigator_ini;
-    return c;
-  }
-  static safety::SafetyConfig safetyConfig(const core::RobotConfig& r) {
-    safety::SafetyConfig c;
-    c.governor = safety::governorConfigFor(r);
-    return c;
-  }
-  static transport::NodeOptions nodeOptions(const AgentOptions& o, const std::string& id) {
-    transport::NodeOptions n;
-    n.domain_id = o.domain_id;
-    n.robot_id = id;
-    n.participant_name = "clickgo-agent-" + id;
-    n.security_dir = o.security_dir;
-    n.loopback_only = o.loopback_only;
-    n.lease_duration_s = o.participant_lease_s;
-    return n;
-  }
+  /// Seconds for the log: simulated time, or seconds since the start on a real robot.
+  double logTime() const { return sim != nullptr ? sim->time_s() : wall.now_s() - start_wall_s; }
 
   // ----- setup -----
   void createEndpoints() {
     self = node.participantId();
     robots_w = node.createWriter<transport::RobotAnnouncement>();
     video_w = node.createWriter<transport::VideoFrame>();
+    video = std::make_unique<detail::VideoEncoder>(*video_w, options.jpeg_quality);
     description_w = node.createWriter<transport::RobotDescription>();
     odometry_w = node.createWriter<transport::Odometry>();
     scan_w = node.createWriter<transport::Scan>();
@@ -116,12 +100,18 @@ struct AgentService::Impl {
     path_w = node.createWriter<transport::Path>();
     heartbeat_w = node.createWriter<transport::Heartbeat>();
 
-    goal_r = node.createReader<transport::CmdGoal>(commandCallbacks<transport::CmdGoal>());
-    control_r = node.createReader<transport::CmdControl>(commandCallbacks<transport::CmdControl>());
-    auto vel_cb = commandCallbacks<transport::CmdVelocity>();
-    vel_cb.on_deadline_missed = [this] { post(detail::DeadlineMissed{}, transport::Sender{}); };
+    auto callbacks = [this](auto type_tag) {
+      using M = decltype(type_tag);
+      return detail::inboxCallbacks<M>(inbox, self, steady, wall);
+    };
+    goal_r = node.createReader<transport::CmdGoal>(callbacks(transport::CmdGoal{}));
+    control_r = node.createReader<transport::CmdControl>(callbacks(transport::CmdControl{}));
+    auto vel_cb = callbacks(transport::CmdVelocity{});
+    vel_cb.on_deadline_missed = [this] {
+      inbox.post(detail::DeadlineMissed{}, transport::Sender{}, steady.now_s(), wall.now_s());
+    };
     velocity_r = node.createReader<transport::CmdVelocity>(vel_cb);
-    heartbeat_r = node.createReader<transport::Heartbeat>(commandCallbacks<transport::Heartbeat>());
+    heartbeat_r = node.createReader<transport::Heartbeat>(callbacks(transport::Heartbeat{}));
 
     checkNoOtherAgent();
     transport::RobotDescription d;
@@ -138,38 +128,6 @@ struct AgentService::Impl {
       a.capabilities.push_back("pan_tilt");
     }
     robots_w->write(a);
-  }
-
-  /// Callbacks of a reader of console input: every sample, rejection and lost writer goes
-  /// to the inbox with the writing participant (our own heartbeats excepted).
-  template <class M>
-  transport::ReaderCallbacks<M> commandCallbacks() {
-    transport::ReaderCallbacks<M> cb;
-    const char* topic = transport::topicName(transport::TopicOf<M>::id);
-    cb.on_sample = [this](const M& m, const transport::Sender& from) {
-      if (from.participant != self) {
-        post(m, from);
-      }
-    };
-    cb.on_rejected = [this, topic](const transport::Sender& from, const std::string& why) {
-      post(detail::Rejected{topic, why}, from);
-    };
-    cb.on_writer_gone = [this](const transport::Sender& from) {
-      if (from.participant != self) {
-        post(detail::WriterGone{}, from);
-      }
-    };
-    return cb;
-  }
-
-  template <class M>
-  void post(M message, const transport::Sender& from) {
-    Inbound in;
-    in.message = std::move(message);
-    in.from = from;
-    in.received_steady_s = steady.now_s();
-    in.received_wall_s = wall.now_s();
-    inbox.post(std::move(in));
   }
 
   /// One agent per robot id: throws DuplicateRobotError when another participant already
@@ -191,11 +149,11 @@ struct AgentService::Impl {
     {
       std::lock_guard<std::mutex> lock(mutex);
       const nav::NavStatusInfo st = controller.status();
-      log.write(simulator.time_s(), "nav_state",
+      log.write(logTime(), "nav_state",
                 {{"state", nav::navStateName(st.state)}, {"reason", st.reason}, {"goal_id", 0}});
     }
     control_thread = std::thread([this] { controlLoop(); });
-    video_thread = std::thread([this] { videoLoop(); });
+    video->start();
   }
 
   void stop() {
@@ -203,17 +161,15 @@ struct AgentService::Impl {
       return;
     }
     inbox.notify();
-    video_cv.notify_all();
+
     if (control_thread.joinable()) {
       control_thread.join();
     }
-    if (video_thread.joinable()) {
-      video_thread.join();
-    }
+    video->stop();
     std::lock_guard<std::mutex> lock(mutex);
-    simulator.commandVelocity(0.0, 0.0);
+    driver.commandVelocity(0.0, 0.0);
     commanded_v = commanded_w = 0.0;
-    log.write(simulator.time_s(), "stop", {{"cause", "shutdown"}});
+    log.write(logTime(), "stop", {{"cause", "shutdown"}});
     logTruth();
   }
 
@@ -247,7 +203,7 @@ struct AgentService::Impl {
         } catch (const std::exception& e) {
           // Nothing may end this thread (std::terminate): hold the robot still and go on.
           spdlog::error("control iteration failed: {}", e.what());
-          simulator.commandVelocity(0.0, 0.0);
+          driver.commandVelocity(0.0, 0.0);
           commanded_v = commanded_w = 0.0;
         }
       }
@@ -266,9 +222,11 @@ struct AgentService::Impl {
     // A goal that arrived is acted on in this very iteration: an immediate tick.
     bool tick_now = drainInbox();
     if (dt_sim > 0.0) {
-      simulator.step(dt_sim);
+      if (sim != nullptr) {
+        sim->step(dt_sim);
+      }
     }
-    const double t = simulator.time_s();
+    const double t = sensor_clock.now_s();
     readSensors(t);
     // Rendering a frame takes a few milliseconds: take what arrived meanwhile too.
     tick_now = drainInbox() || tick_now;
@@ -324,34 +282,8 @@ struct AgentService::Impl {
   void refuseCommand(const char* topic, const std::string& code, const std::string& reason,
                      const transport::Sender& from, std::uint64_t goal_id,
                      std::uint64_t count = 1) {
-    commands_refused += count;
-    last_refusal = code;
-    pending_refusal = code;
-    pending_refusal_reason = reason;
-    pending_refusal_participant = from.participant;
-    const bool is_goal = std::string_view(topic) == "clickgo/cmd_goal";
-    if (is_goal) {
-      goals_refused += count;
-    }
-    detail::RefusalLog::Line line{topic, code, reason, arbiter.nameOf(from), count};
-    line.count = refusal_log.admit(line, steady.now_s());
-    if (line.count > 0) {  // else said less than a second ago: counted, reported later
-      logRefusal(line, goal_id);
-    }
-  }
-
-  void logRefusal(const detail::RefusalLog::Line& line, std::uint64_t goal_id = 0) {
-    nlohmann::ordered_json fields{{"topic", line.topic}, {"error", line.code},
-                                  {"message", line.message}, {"console", line.console}};
-    if (line.count > 1) {
-      fields["count"] = line.count;
-    }
-    log.write(simulator.time_s(), "command_refused", fields);
-    if (line.topic == "clickgo/cmd_goal") {
-      log.write(simulator.time_s(), "goal_refused",
-                {{"error", line.code}, {"message", line.message}, {"goal_id", goal_id},
-                 {"console", line.console}});
-    }
+    refusals.refuse(logTime(), steady.now_s(), {topic, code, reason, arbiter.nameOf(from), count},
+                    from.participant, goal_id);
   }
   void refuseCommand(const char* topic, core::CommandRefusal code, const std::string& reason,
                      const transport::Sender& from, std::uint64_t goal_id,
@@ -368,6 +300,11 @@ struct AgentService::Impl {
     }
     if (const auto r = arbiter.admit(in.from, CommandStream::goal, g.stamp_s, 0)) {
       refuseCommand(topic, *r, refusalWords(*r), in.from, g.goal_id);
+      return false;
+    }
+    if (last_camera_stale) {
+      refuseCommand(topic, "stale_frame", "no picture from the camera for a second", in.from,
+                    g.goal_id);
       return false;
     }
     if (!goal_ids.insert(g.goal_id)) {
@@ -452,7 +389,7 @@ struct AgentService::Impl {
         supervisor.setMode(core::parseControlMode(c.mode).value_or(core::ControlMode::click));
         break;
       case C::set_joints:
-        simulator.commandJoints(robot.clampJoints(c.joints_deg));
+        driver.commandJoints(robot.clampJoints(c.joints_deg));
         break;
     }
     status_dirty = true;
@@ -483,14 +420,22 @@ struct AgentService::Impl {
     }
   }
 
-  /// Sim-clock stamp -> wall stamp (wire).
-  double wallStamp(double sim_stamp_s) const {
-    return wall.now_s() - (simulator.time_s() - sim_stamp_s) / options.realtime_factor;
+  /// Driver stamp -> wall stamp (wire): simulated time is mapped; a real robot's stamps are
+  /// system-clock seconds already.
+  double wallStamp(double stamp_s) const {
+    if (sim == nullptr) {
+      return stamp_s;
+    }
+    return wall.now_s() - (sim->time_s() - stamp_s) / options.realtime_factor;
   }
 
   void readSensors(double t) {
-    if (auto odom = simulator.latestOdometry()) {
+    if (auto odom = driver.latestOdometry()) {
       controller.onOdometry(*odom);
+      if (odom->stamp_s != last_odom.stamp_s || !odom_seen) {
+        supervisor.onOdometry();  // a new sample (the driver gives the latest again)
+      }
+      odom_seen = true;
       last_odom = *odom;
       if (t >= next_odom_s) {
         next_odom_s = t + kOdomPeriodS;
@@ -502,35 +447,24 @@ struct AgentService::Impl {
         odometry_w->write(o);
       }
     }
-    if (auto scan = simulator.takeScan()) {
+    if (auto scan = driver.takeScan()) {
       controller.onScan(*scan);
       supervisor.onScan(*scan);
-      transport::Scan s;
-      s.stamp_s = wallStamp(scan->stamp_s);
-      s.range_max_m = scan->range_max_m;
-      s.sensor_pose = scan->sensor_pose;
-      s.odom_pose = controller.poseAt(scan->stamp_s).value_or(controller.pose());
-      s.ranges_m = scan->ranges_m;
-      s.angles_rad.resize(scan->ranges_m.size());
-      for (std::size_t i = 0; i < s.angles_rad.size(); ++i) {
-        s.angles_rad[i] = static_cast<float>(scan->angle_rad(i));
-      }
-      scan_w->write(s);
+      scan_w->write(detail::scanMessage(
+          *scan, wallStamp(scan->stamp_s),
+          controller.poseAt(scan->stamp_s).value_or(controller.pose())));
     }
-    if (auto frame = simulator.takeFrame()) {
+    if (auto frame = driver.takeFrame()) {
       controller.onFrame(*frame);
-      transport::VideoFrame v;
-      v.frame_id = frame->frame_id;
-      v.stamp_s = wallStamp(frame->stamp_s);
-      v.width_px = frame->bgr.cols;
-      v.height_px = frame->bgr.rows;
-      v.joints_deg = frame->joints_deg;
-      v.odom_pose = controller.poseAt(frame->stamp_s).value_or(controller.pose());
-      {
-        std::lock_guard<std::mutex> lock(video_mutex);
-        video_pending = std::make_pair(std::move(v), frame->bgr);
-      }
-      video_cv.notify_one();
+      video->submit(detail::frameMessage(
+                        *frame, wallStamp(frame->stamp_s),
+                        controller.poseAt(frame->stamp_s).value_or(controller.pose())),
+                    frame->bgr);
+    }
+    const bool camera_stale = hw != nullptr && hw->cameraStale();
+    if (camera_stale != last_camera_stale) {  // clicks are refused stale_frame meanwhile
+      log.write(logTime(), camera_stale ? "camera_stale" : "camera_back", {});
+      last_camera_stale = camera_stale;
     }
   }
 
@@ -544,13 +478,13 @@ struct AgentService::Impl {
       if (holder.empty() && core::isGoalDriving(controller.status().state)) {
         controller.suspend("control released");
       }
-      log.write(simulator.time_s(), "control",
+      log.write(logTime(), "control",
                 {{"controller", arbiter.controllerName()}, {"participant", holder}});
       last_holder = holder;
       status_dirty = true;
     }
     for (const auto& e : arbiter.takeEvents()) {
-      log.write(simulator.time_s(), "link",
+      log.write(logTime(), "link",
                 {{"state", core::linkStateName(e.state)}, {"console", e.console}});
       status_dirty = true;
     }
@@ -571,7 +505,7 @@ struct AgentService::Impl {
       nav_cmd = {};
       status_dirty = true;
     }
-    simulator.commandVelocity(out.v_mps, out.w_radps);
+    driver.commandVelocity(out.v_mps, out.w_radps);
     commanded_v = out.v_mps;
     commanded_w = out.w_radps;
     if (out.stop_cause != stop_cause) {
@@ -583,22 +517,25 @@ struct AgentService::Impl {
       waiting_first_motion = false;
     }
     for (const auto& e : supervisor.takeEvents()) {
-      log.write(simulator.time_s(), "stop", {{"cause", e.value}});
+      log.write(logTime(), "stop", {{"cause", e.value}});
       status_dirty = true;
     }
   }
 
   void onNavState(const nav::NavStatusInfo& s) {
     log.write(
-        simulator.time_s(), "nav_state",
+        logTime(), "nav_state",
         {{"state", nav::navStateName(s.state)}, {"reason", s.reason}, {"goal_id", s.goal_id}});
     logTruth();
     status_dirty = true;
   }
 
   void logTruth() {
-    const core::Pose2D p = simulator.truePose();
-    log.write(simulator.time_s(), "sim_truth", {{"x", p.x_m}, {"y", p.y_m}, {"yaw", p.yaw_rad}});
+    if (sim == nullptr) {
+      return;  // ground truth exists only in simulation
+    }
+    const core::Pose2D p = sim->truePose();
+    log.write(logTime(), "sim_truth", {{"x", p.x_m}, {"y", p.y_m}, {"yaw", p.yaw_rad}});
   }
 
   void publishPeriodic(double t) {
@@ -611,7 +548,8 @@ struct AgentService::Impl {
     }
     // A refusal is reported in the next status, at most every kRefusalStatusS (a flood of
     // refusals must not turn into a flood of statuses).
-    const bool refusal_due = !pending_refusal.empty() && now_wall >= next_refusal_status_s;
+    const auto& refused = refusals.pending();
+    const bool refusal_due = !refused.code.empty() && now_wall >= next_refusal_status_s;
     if (status_dirty || refusal_due || now_wall >= next_status_s) {
       next_refusal_status_s = now_wall + kRefusalStatusS;
       transport::NavStatus s;
@@ -619,10 +557,10 @@ struct AgentService::Impl {
       s.goal_id = st.goal_id;
       s.state = st.state;
       s.reason = st.reason;
-      if (!pending_refusal.empty()) {
-        s.refusal = pending_refusal;
-        s.reason = pending_refusal_reason;
-        s.refused_participant = pending_refusal_participant;
+      if (!refused.code.empty()) {
+        s.refusal = refused.code;
+        s.reason = refused.reason;
+        s.refused_participant = refused.participant;
       } else if (!stop_cause.empty() && s.reason.empty()) {
         s.reason = "stopped: " + stop_cause;
       }
@@ -632,7 +570,7 @@ struct AgentService::Impl {
       s.controller_id = arbiter.controllerName();
       s.controller_participant = arbiter.controllerParticipant();
       status_w->write(s);
-      pending_refusal.clear();
+      refusals.clearPending();
       status_dirty = false;
       last_status = st;
       last_mode = mode;
@@ -660,50 +598,18 @@ struct AgentService::Impl {
       }
       next_heartbeat_s = now_wall + kHeartbeatPeriodS;
     }
-    for (const auto& line : refusal_log.flush(steady.now_s())) {
-      logRefusal(line);  // refusals held back by the once-a-second rule
-    }
+    refusals.flush(logTime(), steady.now_s());  // what the once-a-second rule held back
     if (t >= next_truth_s) {
       logTruth();
       next_truth_s = t + kTruthPeriodS;
     }
   }
 
-  void videoLoop() {
-    std::vector<int> params{cv::IMWRITE_JPEG_QUALITY, std::clamp(options.jpeg_quality, 10, 100)};
-    while (running.load()) {
-      std::optional<std::pair<transport::VideoFrame, cv::Mat>> job;
-      {
-        std::unique_lock<std::mutex> lock(video_mutex);
-        video_cv.wait_for(lock, std::chrono::milliseconds(100),
-                          [this] { return video_pending.has_value() || !running.load(); });
-        if (!video_pending) {
-          continue;
-        }
-        job.swap(video_pending);
-      }
-      std::vector<unsigned char> buffer;
-      try {
-        if (!cv::imencode(".jpg", job->second, buffer, params)) {
-          continue;
-        }
-      } catch (const cv::Exception& e) {
-        spdlog::warn("JPEG encoding failed: {}", e.what());
-        continue;
-      }
-      job->first.jpeg.assign(buffer.begin(), buffer.end());
-      if (video_w->write(job->first)) {
-        frames_published.fetch_add(1);
-        jpeg_bytes_total.fetch_add(buffer.size());
-      }
-    }
-  }
-
   AgentSnapshot snapshot() {
     std::lock_guard<std::mutex> lock(mutex);
     AgentSnapshot s;
-    s.sim_time_s = simulator.time_s();
-    s.true_pose = simulator.truePose();
+    s.sim_time_s = logTime();
+    s.true_pose = sim != nullptr ? sim->truePose() : controller.pose();
     s.commanded_v_mps = commanded_v;
     s.commanded_w_radps = commanded_w;
     s.true_v_mps = last_odom.v_mps;
@@ -713,15 +619,15 @@ struct AgentService::Impl {
     s.link = core::linkStateName(supervisor.link());
     s.controller_id = arbiter.controllerName();
     s.consoles = arbiter.consoles();
-    s.commands_refused = commands_refused;
+    s.commands_refused = refusals.commands();
     s.last_stop_applied_s = last_stop_applied_s;
     s.stop_cause = stop_cause;
     s.mode = safety::controlModeName(supervisor.mode());
-    s.frames_published = frames_published.load();
-    s.jpeg_bytes_total = jpeg_bytes_total.load();
-    s.goals_refused = goals_refused;
-    s.last_refusal = last_refusal;
-    s.collided = simulator.collided();
+    s.frames_published = video->framesPublished();
+    s.jpeg_bytes_total = video->bytesPublished();
+    s.goals_refused = refusals.goals();
+    s.last_refusal = refusals.last();
+    s.collided = sim != nullptr && sim->collided();
     s.last_goal_received_s = last_goal_received_s;
     s.first_motion_after_goal_s = first_motion_after_goal_s;
     return s;
@@ -733,8 +639,12 @@ struct AgentService::Impl {
   agent::SteadyClock steady;
   SystemClock wall;
   core::RobotConfig robot;
-  sim::World world;
-  sim::Simulator simulator;
+  std::unique_ptr<agent::RobotDriver> driver_owner;
+  agent::RobotDriver& driver;
+  agent::SimulationControl* sim;    ///< the simulator, or nullptr on a real robot
+  hardware::HardwareDriver* hw;     ///< the real robot's streams, or nullptr in simulation
+  const agent::Clock& sensor_clock;  ///< the driver's stamps: simulated or system time
+  double start_wall_s;
   nav::Controller controller;
   safety::Supervisor supervisor;
   std::string robot_id;
@@ -756,15 +666,14 @@ struct AgentService::Impl {
 
   std::mutex mutex;  ///< simulator, controller, supervisor and the state below
   detail::Inbox inbox;
-  std::mutex video_mutex;
-  std::condition_variable video_cv;
-  std::optional<std::pair<transport::VideoFrame, cv::Mat>> video_pending;
+
   std::atomic<bool> running{false};
   std::thread control_thread;
-  std::thread video_thread;
+  std::unique_ptr<detail::VideoEncoder> video;
 
   nav::VelocityCommand nav_cmd;
   agent::OdometrySample last_odom;
+  bool odom_seen = false, last_camera_stale = false;
   double commanded_v = 0.0, commanded_w = 0.0;
   std::string stop_cause;
   double next_nav_tick_s = 0.0, next_odom_s = 0.0, next_truth_s = 0.0;
@@ -775,22 +684,29 @@ struct AgentService::Impl {
   std::string last_holder;  ///< participant in control at the last cycle
   std::size_t last_path_size = 0;
   core::Pose2D last_path_end;
-  std::string pending_refusal, pending_refusal_reason, pending_refusal_participant, last_refusal;
-  std::uint64_t goals_refused = 0, commands_refused = 0;
+  detail::Refusals refusals{log};
   static constexpr std::size_t kMaxPeriodsKept = 200000;
   std::vector<double> control_periods;  ///< steady seconds between control iterations
   double last_iteration_s = 0.0, last_stop_applied_s = 0.0;
   bool act_now = false;  ///< input changed something: run a control cycle now
   double next_refusal_status_s = 0.0;
   detail::RecentIds goal_ids;
-  detail::RefusalLog refusal_log;
+
   double last_goal_received_s = 0.0, first_motion_after_goal_s = 0.0;
   bool waiting_first_motion = false;
-  std::atomic<std::uint64_t> frames_published{0}, jpeg_bytes_total{0};
+
 };
 
 AgentService::AgentService(const AgentOptions& options, std::ostream& log)
-    : impl_(std::make_unique<Impl>(options, log)) {}
+    : impl_(std::make_unique<Impl>(options, log, hardware::HardwareParts{})) {}
+
+AgentService::AgentService(const AgentOptions& options, std::ostream& log,
+                           hardware::HardwareParts parts)
+    : impl_(std::make_unique<Impl>(options, log, std::move(parts))) {
+  if (!impl_->hw) {
+    throw std::invalid_argument("AgentService: hardware parts without a base");
+  }
+}
 
 AgentService::~AgentService() = default;
 
@@ -815,7 +731,10 @@ const std::string& AgentService::robotId() const {
 
 bool AgentService::truePixelOf(const Eigen::Vector2d& world_point_m, core::Pixel* pixel) const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
-  const auto p = impl_->simulator.truePixelOf(world_point_m);
+  if (impl_->sim == nullptr) {
+    return false;
+  }
+  const auto p = impl_->sim->truePixelOf(world_point_m);
   if (p && pixel != nullptr) {
     *pixel = *p;
   }

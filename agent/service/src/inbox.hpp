@@ -23,7 +23,9 @@
 #include <variant>
 #include <vector>
 
+#include "clickgo/agent/clock.hpp"
 #include "clickgo/transport/messages.hpp"
+#include "clickgo/transport/node.hpp"
 
 namespace clickgo::service::detail {
 
@@ -64,6 +66,15 @@ class Inbox {
 
   /// From any thread. Wakes a waiting take when something was queued.
   void post(Inbound in);
+  template <class M>
+  void post(M message, const transport::Sender& from, double steady_s, double wall_s) {
+    Inbound in;
+    in.message = std::move(message);
+    in.from = from;
+    in.received_steady_s = steady_s;
+    in.received_wall_s = wall_s;
+    post(std::move(in));
+  }
 
   struct Batch {
     std::vector<Inbound> items;       ///< arrival order (stops kept aside come first)
@@ -105,5 +116,31 @@ class Inbox {
   std::string controller_;  ///< a goal or control command waits: wake the control thread
   std::uint64_t dropped_other_ = 0;
 };
+
+/// @brief Callbacks of a reader of console input: every sample, rejection and lost writer
+/// goes to the inbox with the writing participant (the agent's own, `self`, excepted: its
+/// heartbeat reader also hears its heartbeat writer).
+template <class M>
+transport::ReaderCallbacks<M> inboxCallbacks(Inbox& inbox, const std::string& self,
+                                             const agent::Clock& steady,
+                                             const agent::Clock& wall) {
+  transport::ReaderCallbacks<M> cb;
+  const char* topic = transport::topicName(transport::TopicOf<M>::id);
+  cb.on_sample = [&inbox, self, &steady, &wall](const M& m, const transport::Sender& from) {
+    if (from.participant != self) {
+      inbox.post(m, from, steady.now_s(), wall.now_s());
+    }
+  };
+  cb.on_rejected = [&inbox, topic, &steady, &wall](const transport::Sender& from,
+                                                   const std::string& why) {
+    inbox.post(Rejected{topic, why}, from, steady.now_s(), wall.now_s());
+  };
+  cb.on_writer_gone = [&inbox, self, &steady, &wall](const transport::Sender& from) {
+    if (from.participant != self) {
+      inbox.post(WriterGone{}, from, steady.now_s(), wall.now_s());
+    }
+  };
+  return cb;
+}
 
 }  // namespace clickgo::service::detail

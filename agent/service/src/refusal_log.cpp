@@ -1,5 +1,7 @@
 #include "refusal_log.hpp"
 
+#include "json_log.hpp"
+
 namespace clickgo::service::detail {
 
 bool RecentIds::insert(std::uint64_t id) {
@@ -51,6 +53,40 @@ std::vector<RefusalLog::Line> RefusalLog::flush(double now_s) {
     }
   }
   return out;
+}
+
+void Refusals::refuse(double log_t, double now_s, RefusalLog::Line line,
+                      const std::string& participant, std::uint64_t goal_id) {
+  commands_ += line.count;
+  if (line.topic == "clickgo/cmd_goal") {
+    goals_ += line.count;
+  }
+  last_ = line.code;
+  pending_ = {line.code, line.message, participant};
+  line.count = rate_.admit(line, now_s);
+  if (line.count > 0) {  // else said less than a second ago: counted, reported later
+    write(log_t, line, goal_id);
+  }
+}
+
+void Refusals::flush(double log_t, double now_s) {
+  for (const auto& line : rate_.flush(now_s)) {
+    write(log_t, line, 0);
+  }
+}
+
+void Refusals::write(double log_t, const RefusalLog::Line& line, std::uint64_t goal_id) {
+  nlohmann::ordered_json fields{{"topic", line.topic}, {"error", line.code},
+                                {"message", line.message}, {"console", line.console}};
+  if (line.count > 1) {
+    fields["count"] = line.count;
+  }
+  log_.write(log_t, "command_refused", fields);
+  if (line.topic == "clickgo/cmd_goal") {
+    log_.write(log_t, "goal_refused",
+               {{"error", line.code}, {"message", line.message}, {"goal_id", goal_id},
+                {"console", line.console}});
+  }
 }
 
 }  // namespace clickgo::service::detail

@@ -54,4 +54,36 @@ class RefusalLog {
   std::unordered_map<std::string, Entry> kinds_;
 };
 
+class EventLog;
+
+/// @brief Every refused command: counted, remembered for the next nav_status, and logged
+/// (`command_refused`, and `goal_refused` for goals) through a RefusalLog.
+class Refusals {
+ public:
+  explicit Refusals(EventLog& log) : log_(log) {}
+  /// @param log_t the log's time; now_s a steady clock (the once-a-second rule)
+  void refuse(double log_t, double now_s, RefusalLog::Line line, const std::string& participant,
+              std::uint64_t goal_id);
+  /// @brief Logs what the once-a-second rule held back long enough.
+  void flush(double log_t, double now_s);
+
+  /// The refusal for the next nav_status (code empty when none).
+  struct Pending {
+    std::string code, reason, participant;
+  };
+  const Pending& pending() const { return pending_; }
+  void clearPending() { pending_ = {}; }
+  std::uint64_t commands() const { return commands_; }
+  std::uint64_t goals() const { return goals_; }
+  const std::string& last() const { return last_; }
+
+ private:
+  void write(double log_t, const RefusalLog::Line& line, std::uint64_t goal_id);
+  EventLog& log_;
+  RefusalLog rate_;
+  Pending pending_;
+  std::string last_;
+  std::uint64_t commands_ = 0, goals_ = 0;
+};
+
 }  // namespace clickgo::service::detail

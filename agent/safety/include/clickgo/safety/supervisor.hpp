@@ -11,7 +11,8 @@
 ///   console in control: cmd_control resume).
 /// - Joystick input (deadman held, non-zero) cancels a click goal: the operator always wins.
 /// - A joystick stream that stops for 0.3 s (or misses the DDS deadline) stops the robot.
-/// - No lidar scan for 0.5 s stops the robot ("lidar_stale").
+/// - No lidar scan for 0.5 s stops the robot ("lidar_stale"); no odometry for 0.25 s
+///   ("odometry_stale").
 /// - Every output passes the VelocityGovernor.
 /// Not thread-safe: the service serializes calls.
 
@@ -30,6 +31,7 @@ struct SafetyConfig {
   GovernorConfig governor;
   double command_timeout_s = 0.3;  ///< joystick watchdog
   double lidar_stale_s = 0.5;      ///< no scan -> stop
+  double odometry_stale_s = 0.25;  ///< no odometry -> stop
   double joystick_epsilon = 1e-3;  ///< |v| or |w| above this counts as input
 };
 
@@ -79,6 +81,8 @@ class Supervisor {
 
   // ----- sensors -----
   void onScan(const agent::LidarScan& scan);
+  /// @brief A new odometry sample arrived.
+  void onOdometry() { odometry_.onSample(sensor_.now_s()); }
 
   // ----- operator -----
   /// @brief An admitted joystick command of the console in control: it drives the robot
@@ -117,6 +121,7 @@ class Supervisor {
   VelocityGovernor governor_;
   CommandWatchdog watchdog_;
   StalenessMonitor lidar_;
+  StalenessMonitor odometry_;
   LinkState link_ = LinkState::never;
   std::optional<JoystickInput> joystick_;
   bool joystick_moving_ = false;  ///< the last accepted joystick command asked for motion

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "clickgo/core/types.hpp"
+#include "clickgo/hardware/hardware_driver.hpp"
 #include "clickgo/service/agent_options.hpp"
 
 namespace clickgo::service {
@@ -54,6 +55,9 @@ class AgentService {
   /// Throws core::ConfigError (file and key) or transport::TransportError.
   /// @param log where JSON lines go with log_json (stdout in the program)
   AgentService(const AgentOptions& options, std::ostream& log);
+  /// @brief On a real robot: the streams of `parts` instead of the simulator (the world
+  /// file is not read). Throws as above, and std::invalid_argument for missing parts.
+  AgentService(const AgentOptions& options, std::ostream& log, hardware::HardwareParts parts);
   ~AgentService();  ///< stop(), then tears down every DDS entity
   AgentService(const AgentService&) = delete;
   AgentService& operator=(const AgentService&) = delete;

@@ -32,6 +32,7 @@
 
 #include "clickgo/agent/clock.hpp"
 #include "clickgo/agent/robot_driver.hpp"
+#include "clickgo/agent/simulation.hpp"
 #include "clickgo/core/robot_config.hpp"
 #include "clickgo/sim/world.hpp"
 
@@ -75,7 +76,7 @@ struct CollisionEvent {
 };
 
 /// @brief The simulated robot in its world; a RobotDriver driven by step().
-class Simulator final : public agent::RobotDriver {
+class Simulator final : public agent::RobotDriver, public agent::SimulationControl {
  public:
   /// @brief Throws core::ConfigError (key "start") if the robot starts in collision.
   /// @param configured the robot file as the agent knows it; the true robot differs from it
@@ -85,11 +86,11 @@ class Simulator final : public agent::RobotDriver {
 
   /// @brief Advances the simulation by dt_s (in physics_dt_s sub-steps, split exactly at the
   /// sensor sample times) and its clock with it. dt_s <= 0 or non-finite does nothing.
-  void step(double dt_s);
+  void step(double dt_s) override;
   /// @brief The simulation clock (a ManualClock starting at 0, advanced by step()).
-  const agent::Clock& clock() const;
+  const agent::Clock& clock() const override;
   /// @brief clock().now_s().
-  double time_s() const;
+  double time_s() const override;
 
   // RobotDriver
   void commandVelocity(double v_mps, double w_radps) override;
@@ -103,9 +104,9 @@ class Simulator final : public agent::RobotDriver {
   /// @brief The world as loaded.
   const World& world() const;
   /// @brief The true pose in the world frame.
-  core::Pose2D truePose() const;
+  core::Pose2D truePose() const override;
   /// @brief True once the footprint has touched anything (latched).
-  bool collided() const;
+  bool collided() const override;
   /// @brief The first collision, if any (what, when, where, how fast).
   std::optional<CollisionEvent> firstCollision() const;
   /// @brief True distance driven (sum of |ds|), metres.
@@ -120,7 +121,7 @@ class Simulator final : public agent::RobotDriver {
   /// @brief Where a world floor point appears in the true camera now (cv::projectPoints);
   /// nullopt if behind the camera, outside the field of view or outside [0, w-1] x [0, h-1].
   /// Occlusion is not considered (a point behind a wall still has a pixel).
-  std::optional<core::Pixel> truePixelOf(const Eigen::Vector2d& world_point_m) const;
+  std::optional<core::Pixel> truePixelOf(const Eigen::Vector2d& world_point_m) const override;
   /// @brief Renders a frame now (independent of the camera rate), even with render_camera off.
   cv::Mat renderNow() const;
 

@@ -72,7 +72,7 @@ StreamReport HardwareDriver::report() const {
     r.missing = "odometry";
   } else if (scan.samples < 2 || stale(scan, limits_.lidar_s)) {
     r.missing = "scan";
-  } else if (cam.samples < 2 || stale(cam, limits_.camera_s)) {
+  } else if (cam.samples < 2 || cam.width_px <= 0 || stale(cam, limits_.camera_s)) {
     r.missing = "camera";
   }
   r.ok = r.missing.empty();

@@ -3,7 +3,9 @@
 
 #include <iostream>
 
+#include "clickgo/core/hardware_config.hpp"
 #include "clickgo/core/robot_config.hpp"
+#include "hardware_parts.hpp"
 #include "clickgo/service/agent_service.hpp"
 #include "clickgo/transport/node.hpp"
 #include "clickgo/transport/shutdown.hpp"
@@ -20,11 +22,40 @@ int runAgentMain(int argc, const char* const* argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("clickgo-agent"));
   transport::installShutdownHandlers();
   try {
-    AgentService agent(*args.options, std::cout);
-    agent.start();
+    const AgentOptions& o = *args.options;
+    std::unique_ptr<AgentService> agent;
+    if (o.hardware_file.empty()) {
+      agent = std::make_unique<AgentService>(o, std::cout);
+    } else {
+      const core::HardwareConfig hardware = core::loadHardwareConfig(o.hardware_file);
+      const core::RobotConfig robot = core::loadRobotConfig(o.robot_file);
+      try {
+        agent = std::make_unique<AgentService>(
+            o, std::cout, detail::makeHardwareParts(hardware, robot, o));
+      } catch (const DuplicateRobotError&) {
+        throw;
+      } catch (const core::ConfigError&) {
+        throw;
+      } catch (const std::exception& e) {
+        std::cerr << "clickgo-agent: hardware: " << e.what() << '\n';
+        return 2;
+      }
+    }
+    agent->start();
+    if (!o.hardware_file.empty()) {
+      // The robot service's start-up check: every stream within 10 s, or exit 2 naming it.
+      const hardware::StreamReport r = agent->waitForHardware(10.0);
+      if (!r.ok) {
+        std::cerr << "clickgo-agent: no " << r.missing << " from the robot within 10 s ("
+                  << r.line << "); check the hardware file " << o.hardware_file << '\n';
+        agent->stop();
+        return 2;
+      }
+      std::cerr << r.line << '\n';
+    }
     while (!transport::waitForShutdown(0.2)) {
     }
-    agent.stop();
+    agent->stop();
   } catch (const core::ConfigError& e) {
     std::cerr << "clickgo-agent: configuration error: " << e.what() << '\n';
     return 2;

@@ -60,11 +60,8 @@ ParsedArgs parseAgentArgs(int argc, const char* const* argv) {
     return result;
   }
   if (!o.hardware_file.empty()) {
-    result.message = "--hardware: real robot drivers are not supported yet; use --world FILE";
-    result.exit_code = 2;
-    return result;
-  }
-  if (o.world_file.empty()) {
+    o.hardware_file = resolveResource(o.hardware_file, "hardware");
+  } else if (o.world_file.empty()) {
     result.message = "one of --world FILE or --hardware FILE is required";
     result.exit_code = 2;
     return result;

@@ -719,6 +719,28 @@ void AgentService::stop() {
 AgentSnapshot AgentService::snapshot() const {
   return impl_->snapshot();
 }
+hardware::StreamReport AgentService::waitForHardware(double timeout_s) {
+  if (impl_->hw == nullptr) {
+    hardware::StreamReport r;
+    r.ok = true;
+    return r;
+  }
+  const double end = impl_->steady.now_s() + timeout_s;
+  hardware::StreamReport r = impl_->hw->report();
+  while (!r.ok && impl_->steady.now_s() < end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    r = impl_->hw->report();
+  }
+  if (r.ok) {
+    impl_->log.write(impl_->logTime(), "hardware_ready",
+                     {{"odom_hz", r.odom_hz},
+                      {"scan_hz", r.scan_hz},
+                      {"camera_fps", r.camera_fps},
+                      {"camera_size", {r.camera_width_px, r.camera_height_px}}});
+  }
+  return r;
+}
+
 std::vector<double> AgentService::takeControlPeriods() {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   std::vector<double> out;

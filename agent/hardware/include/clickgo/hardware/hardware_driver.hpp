@@ -19,6 +19,8 @@
 namespace clickgo::hardware {
 
 struct HardwareParts {
+  /// What the parts need alive (e.g. the ROS 2 participant); destroyed after them.
+  std::shared_ptr<void> owner;
   std::unique_ptr<agent::BaseDriver> base;
   std::unique_ptr<agent::LidarSource> lidar;
   std::unique_ptr<agent::CameraSource> camera;

@@ -69,6 +69,10 @@ class AgentService {
   void stop();
 
   AgentSnapshot snapshot() const;
+  /// @brief On a real robot: waits up to timeout_s until every stream has delivered, then
+  /// logs {"event":"hardware_ready",...} (ok) and returns what was found. In simulation:
+  /// ok at once.
+  hardware::StreamReport waitForHardware(double timeout_s);
   /// @brief Steady seconds between the control iterations since the last call (figures).
   std::vector<double> takeControlPeriods();
   const std::string& robotId() const;

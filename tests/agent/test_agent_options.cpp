@@ -39,11 +39,15 @@ TEST(AgentOptions, DefaultsAndAllFlags) {
   EXPECT_EQ(a.options->robot_file, "r.yaml");
 }
 
-TEST(AgentOptions, HardwareIsNotSupportedYet) {
+TEST(AgentOptions, HardwareTakesAFileOrAPreset) {
   const auto a = parse({"--robot", "webot", "--hardware", "base.yaml"});
-  EXPECT_FALSE(a.options);
-  EXPECT_EQ(a.exit_code, 2);
-  EXPECT_NE(a.message.find("not supported yet"), std::string::npos);
+  ASSERT_TRUE(a.options) << a.message;
+  EXPECT_EQ(a.options->hardware_file, "base.yaml");
+  EXPECT_TRUE(a.options->world_file.empty());
+  const auto p = parse({"--robot", "webot", "--hardware", "turtlebot4"});
+  ASSERT_TRUE(p.options) << p.message;
+  EXPECT_NE(p.options->hardware_file.find("hardware/turtlebot4.yaml"), std::string::npos)
+      << p.options->hardware_file;
 }
 
 TEST(AgentOptions, BadUsageExits2) {

@@ -48,26 +48,23 @@ void runAndStop(int sig) {
   c.domain_id = domain;
   c.robot_id = id;
   // The binary uses the default transports; the client does too so they meet.
-  ConsoleClient client(c);
+  auto owned_client = std::make_unique<ConsoleClient>(c);
+  ConsoleClient& client = *owned_client;
   ASSERT_GE(test::waitUntil([&] { return client.robotAnnounced(id); }, 30.0, 0.01), 0.0);
   transport::VideoFrame frame;
   ASSERT_TRUE(client.waitForFrame(10.0, &frame));
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // a sim_truth line or two
-  // The agent's own files: those it has mapped that this process (the client) has not.
-  std::vector<std::string> shm;
-  const auto mine = test::shmFilesOf(getpid());
-  for (const auto& f : test::shmFilesOf(agent.pid)) {
-    if (std::find(mine.begin(), mine.end(), f) == mine.end()) {
-      shm.push_back(f);
-    }
-  }
+  // Every file the agent maps (its own, and this process's, which it talks to over shared
+  // memory): once both have stopped, none may be left.
+  const auto shm = test::shmFilesOf(agent.pid);
   EXPECT_FALSE(shm.empty()) << "expected Fast DDS shared memory in use";
   EXPECT_EQ(agent.signalAndWait(sig, 20.0), 0);
+  EXPECT_GE(test::waitUntil([&] { return client.robotGone(id); }, 5.0, 0.01), 0.0)
+      << "announcement did not disappear";
+  owned_client.reset();
   for (const auto& f : shm) {
     EXPECT_FALSE(test::fileExists(f)) << f << " left behind";
   }
-  EXPECT_GE(test::waitUntil([&] { return client.robotGone(id); }, 5.0, 0.01), 0.0)
-      << "announcement did not disappear";
 
   const auto lines = jsonLines(readFile(out));
   std::remove(out.c_str());

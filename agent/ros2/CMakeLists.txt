@@ -14,7 +14,7 @@ target_include_directories(clickgo_ros2
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(clickgo_ros2
   PUBLIC clickgo::core clickgo::driver
-  PRIVATE clickgo_ros2_idl opencv_imgcodecs opencv_imgproc spdlog::spdlog Threads::Threads
+  PRIVATE clickgo_ros2_idl clickgo::fastdds opencv_imgcodecs opencv_imgproc spdlog::spdlog Threads::Threads
           clickgo_warnings)
 
 # The simulator as a ROS 2 robot: its own library, so a real robot's agent does not link

@@ -13,4 +13,12 @@ target_include_directories(clickgo_transport
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(clickgo_transport
   PUBLIC clickgo::core
-  PRIVATE clickgo_idl spdlog::spdlog Threads::Threads clickgo_warnings)
+  PRIVATE clickgo_idl clickgo::fastdds spdlog::spdlog Threads::Threads clickgo_warnings)
+
+# clickgo::fastdds — what every Fast DDS user of a process needs once (the transport here,
+# the ROS 2 drivers of agent/ros2): its public header has no Fast DDS header.
+add_library(clickgo_fastdds STATIC fastdds/src/process.cpp)
+add_library(clickgo::fastdds ALIAS clickgo_fastdds)
+target_include_directories(clickgo_fastdds PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/fastdds/include>)
+target_link_libraries(clickgo_fastdds PRIVATE fastrtps clickgo_warnings)

@@ -271,10 +271,11 @@ TEST(Ros2Camera, DecodesCompressedJpegAndPng) {
   ASSERT_TRUE(cv::imencode(".png", img, png));
   m.format("bgr8; png compressed bgr8");
   m.data(png);
+  m.header().stamp(stamp(1700000012, 0));  // a JPEG copy may still be in flight: tell them apart
   ASSERT_TRUE(waitFor([&] {
     w->write(&m);
     f = camera.takeFrame();
-    return f.has_value();
+    return f.has_value() && f->stamp_s == 1700000012.0;
   }));
   EXPECT_GT(f->frame_id, 1u);
   EXPECT_EQ(cv::norm(f->bgr, img, cv::NORM_INF), 0.0);
@@ -328,16 +329,19 @@ TEST(Ros2Camera, DecodesRawRgbBgrMonoAndRefusesOtherEncodings) {
   Ros2Camera camera(participant, "image_raw");
   EXPECT_EQ(camera.format(), CameraFormat::raw);
 
-  auto take = [&](sm::Image_ m) {
+  // Each image with its own stamp; a copy of the one before may still be in flight, so the
+  // frame taken is the one with that stamp.
+  auto take = [&](sm::Image_ m, std::int32_t sec) {
+    m.header().stamp(stamp(sec, 0));
     std::optional<agent::CameraFrame> f;
     EXPECT_TRUE(waitFor([&] {
       w->write(&m);
       f = camera.takeFrame();
-      return f.has_value();
+      return f.has_value() && f->stamp_s == static_cast<double>(sec);
     }));
     return f;
   };
-  auto rgb = take(rawImage("rgb8", 4, 3, 3));
+  auto rgb = take(rawImage("rgb8", 4, 3, 3), 1700000003);
   ASSERT_TRUE(rgb.has_value());
   ASSERT_EQ(rgb->bgr.cols, 4);
   ASSERT_EQ(rgb->bgr.rows, 3);
@@ -345,12 +349,12 @@ TEST(Ros2Camera, DecodesRawRgbBgrMonoAndRefusesOtherEncodings) {
   EXPECT_EQ(rgb->bgr.at<cv::Vec3b>(1, 2), cv::Vec3b(72, 71, 70));
   EXPECT_NEAR(rgb->stamp_s, 1700000003.0, 1e-6);
 
-  auto bgr = take(rawImage("bgr8", 4, 3, 3));
+  auto bgr = take(rawImage("bgr8", 4, 3, 3), 1700000004);
   ASSERT_TRUE(bgr.has_value());
   EXPECT_EQ(bgr->bgr.at<cv::Vec3b>(1, 2), cv::Vec3b(70, 71, 72));
   EXPECT_GT(bgr->frame_id, rgb->frame_id);
 
-  auto mono = take(rawImage("mono8", 4, 3, 1));
+  auto mono = take(rawImage("mono8", 4, 3, 1), 1700000005);
   ASSERT_TRUE(mono.has_value());
   ASSERT_EQ(mono->bgr.type(), CV_8UC3);
   EXPECT_EQ(mono->bgr.at<cv::Vec3b>(2, 3), cv::Vec3b(130, 130, 130));

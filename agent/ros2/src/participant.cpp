@@ -4,7 +4,6 @@
 
 #include "clickgo/ros2/participant.hpp"
 
-#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 
 #include <chrono>
@@ -13,14 +12,13 @@
 #include <cstring>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
-#include <fastdds/dds/log/Log.hpp>
-#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <sstream>
 #include <utility>
 #include <vector>
 
+#include "clickgo/fastdds/process.hpp"
 #include "internal.hpp"
 
 namespace clickgo::ros2 {
@@ -74,38 +72,6 @@ constexpr int kSensorDepth = 5;     // ROS 2 sensor-data profile
 constexpr unsigned kShmSegmentBytes = 16u << 20;
 constexpr unsigned kShmMaxMessageBytes = 1u << 20;
 constexpr unsigned kUdpSocketBufferBytes = 4u << 20;
-
-void routeFastDdsLog() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    auto consumer = std::make_unique<dds::StdoutErrConsumer>();
-    consumer->stderr_threshold(dds::Log::Kind::Info);
-    dds::Log::ClearConsumers();
-    dds::Log::RegisterConsumer(std::move(consumer));
-    const char* level = std::getenv("CLICKGO_DDS_LOG");
-    dds::Log::Kind kind = dds::Log::Kind::Error;
-    if (level != nullptr && std::strcmp(level, "warning") == 0) {
-      kind = dds::Log::Kind::Warning;
-    } else if (level != nullptr && std::strcmp(level, "info") == 0) {
-      kind = dds::Log::Kind::Info;
-    }
-    dds::Log::SetVerbosity(kind);
-  });
-}
-
-/// Intra-process delivery off for the whole process (Fast DDS 2.9 can deadlock with two
-/// participants of one process delivering to each other), after the XML profiles are loaded.
-void configureLibraryOnce() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    namespace xml = eprosima::fastrtps::xmlparser;
-    dds::DomainParticipantFactory::get_instance()->load_profiles();
-    eprosima::fastrtps::LibrarySettingsAttributes settings =
-        xml::XMLProfileManager::library_settings();
-    settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
-    xml::XMLProfileManager::library_settings(settings);
-  });
-}
 
 void validate(const Ros2Options& o) {
   if (o.domain_id < 0 || o.domain_id > kMaxDomainId) {
@@ -409,8 +375,7 @@ Ros2Participant::Ros2Participant(const Ros2Options& options)
     : core_(std::make_shared<detail::ParticipantCore>()) {
   namespace dds = eprosima::fastdds::dds;
   detail::validate(options);
-  detail::routeFastDdsLog();
-  detail::configureLibraryOnce();
+  fastdds::prepareProcess();
   core_->options = options;
   auto* factory = dds::DomainParticipantFactory::get_instance();
   core_->participant = factory->create_participant(

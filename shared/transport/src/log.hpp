@@ -1,7 +1,7 @@
 #pragma once
 /// @file log.hpp
-/// @brief Internal: the transport's logger and Fast DDS's log, both on stderr (stdout may
-/// carry a program's JSON event stream, e.g. clickgo-agent --log-json).
+/// @brief Internal: the transport's logger, on stderr (stdout may carry a program's JSON event
+/// stream, e.g. clickgo-agent --log-json; Fast DDS's own log: clickgo/fastdds/process.hpp).
 
 #include <spdlog/spdlog.h>
 
@@ -9,7 +9,5 @@ namespace clickgo::transport::detail {
 
 /// @brief The "clickgo.transport" logger (stderr).
 spdlog::logger& transportLog();
-/// @brief Sends Fast DDS's own log (warnings and errors) to stderr; idempotent.
-void routeFastDdsLog();
 
 }  // namespace clickgo::transport::detail

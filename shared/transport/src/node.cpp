@@ -4,8 +4,6 @@
 
 #include "clickgo/transport/node.hpp"
 
-#include <fastrtps/xmlparser/XMLProfileManager.h>
-
 #include <atomic>
 #include <cmath>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -28,6 +26,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "clickgo/fastdds/process.hpp"
 #include "commandsPubSubTypes.h"
 #include "convert.hpp"
 #include "log.hpp"
@@ -519,28 +518,11 @@ class ReaderImpl {
   dds::DataReader* reader_ = nullptr;
 };
 
-/// Fast DDS 2.9 can deadlock when two participants of one process deliver to each other
-/// intra-process (the writer-liveliness thread against reader creation, seen in the agent
-/// tests). ClickGo never relies on intra-process delivery, so it is switched off for the
-/// whole process, after the XML profiles are loaded (so no profile file turns it back on).
-void configureLibraryOnce() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    namespace xml = eprosima::fastrtps::xmlparser;
-    dds::DomainParticipantFactory::get_instance()->load_profiles();
-    eprosima::fastrtps::LibrarySettingsAttributes settings =
-        xml::XMLProfileManager::library_settings();
-    settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
-    xml::XMLProfileManager::library_settings(settings);
-  });
-}
-
 class NodeImpl {
  public:
   explicit NodeImpl(const NodeOptions& options) : core_(std::make_shared<NodeCore>()) {
     validate(options);
-    routeFastDdsLog();
-    configureLibraryOnce();
+    fastdds::prepareProcess();
     core_->options = options;
     const dds::DomainParticipantQos qos = participantQos(options);  // may throw (security)
     core_->participant = dds::DomainParticipantFactory::get_instance()->create_participant(

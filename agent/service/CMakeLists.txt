@@ -37,5 +37,6 @@ target_link_libraries(clickgo_agent_client PUBLIC clickgo::transport Threads::Th
 # clickgo-agent-probe: the agent's figures (latency, CPU, memory, video), printed as JSON.
 add_executable(clickgo-agent-probe tools/probe_main.cpp)
 target_link_libraries(clickgo-agent-probe PRIVATE clickgo::agent_service clickgo::agent_client clickgo::sim
-  CLI11::CLI11 nlohmann_json::nlohmann_json clickgo_warnings)
+  clickgo::ros2_sim CLI11::CLI11 nlohmann_json::nlohmann_json clickgo_warnings)
+target_include_directories(clickgo-agent-probe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 add_dependencies(clickgo-agent-probe clickgo-agent)

@@ -44,7 +44,11 @@
 #include "clickgo/core/projection.hpp"
 #include "clickgo/service/agent_service.hpp"
 #include "clickgo/service/console_client.hpp"
+#include "clickgo/core/hardware_config.hpp"
+#include "clickgo/core/robot_config.hpp"
+#include "clickgo/ros2/sim_robot.hpp"
 #include "clickgo/sim/world.hpp"
+#include "hardware_parts.hpp"
 
 namespace {
 
@@ -441,7 +445,12 @@ struct Window {
 };
 
 /// Stops of console A measured over `seconds`: A drives by joystick, stops, and so on.
-void measureWindow(InProcess& run, double seconds, Window& w) {
+void measureWindow(clickgo::service::AgentService& agent, ConsoleClient& client, double seconds,
+                   Window& w) {
+  struct {
+    clickgo::service::AgentService& agent;
+    ConsoleClient& client;
+  } run{agent, client};
   run.agent.takeControlPeriods();
   const double t0 = steadyNow();
   while (steadyNow() - t0 < seconds) {
@@ -488,7 +497,7 @@ void phaseFlood(const std::string& robot, const std::string& world, int domain, 
   const double rss_before = rssMb(getpid());
   Window before, during;
   std::fprintf(stderr, "probe: control period and stop latency without a flood ...\n");
-  measureWindow(run, seconds, before);
+  measureWindow(run.agent, run.client, seconds, before);
   const std::string bin = selfDir() + "/clickgo-agent-probe";
   int out[2];
   if (pipe(out) != 0) {
@@ -512,7 +521,7 @@ void phaseFlood(const std::string& robot, const std::string& world, int domain, 
   std::fprintf(stderr, "probe: the same with %.0f samples/s from another participant ...\n",
                rate);
   sleepFor(0.5);
-  measureWindow(run, seconds - 0.5, during);
+  measureWindow(run.agent, run.client, seconds - 0.5, during);
   std::uint64_t sent = 0;
   if (std::fgets(line, sizeof(line), worker) != nullptr) {
     sent = std::strtoull(line + 5, nullptr, 10);
@@ -534,6 +543,49 @@ void phaseFlood(const std::string& robot, const std::string& world, int domain, 
   j["with_flood"] = windowJson(during);
 }
 
+/// The ROS 2 path: the simulator served as a ROS 2 robot in this process, the agent on the
+/// hardware file sim_ros2 (every stream over the ROS 2 wire), a console client.
+void phaseRos2(const std::string& robot_file, const std::string& world_file, int domain,
+               double seconds, Figures& fig) {
+  clickgo::ros2::Ros2SimRobotOptions r;
+  r.robot_file = robot_file;
+  r.world_file = world_file;
+  r.ros2.domain_id = domain + 1;
+  r.ros2.namespace_ = "probe" + std::to_string(getpid());
+  r.ros2.loopback_only = true;
+  clickgo::ros2::Ros2SimRobot sim_robot(r);
+  auto o = inProcessOptions(robot_file, world_file, "probero" + std::to_string(getpid()), domain);
+  o.hardware_file = clickgo::service::resolveResource("sim_ros2", "hardware");
+  clickgo::core::HardwareConfig hw = clickgo::core::loadHardwareConfig(o.hardware_file);
+  hw.ros2.domain = r.ros2.domain_id;
+  hw.ros2.namespace_ = r.ros2.namespace_;
+  std::ostringstream log;
+  clickgo::service::AgentService agent(
+      o, log,
+      clickgo::service::detail::makeHardwareParts(hw, clickgo::core::loadRobotConfig(robot_file),
+                                                  o));
+  agent.start();
+  const auto report = agent.waitForHardware(10.0);
+  if (!report.ok) {
+    std::cerr << "probe: no " << report.missing << " over ROS 2 (" << report.line << ")\n";
+    return;
+  }
+  ConsoleClient client(InProcess::clientOptions(o));
+  if (!waitUntil([&] { return agent.snapshot().link == "up"; }, 10.0)) {
+    std::cerr << "probe: the console never got control\n";
+    return;
+  }
+  sleepFor(2.0);
+  Window w;
+  std::fprintf(stderr, "probe: control period and stop latency on the ROS 2 path ...\n");
+  measureWindow(agent, client, seconds, w);
+  auto& j = fig.j["ros2"];
+  j["startup"] = report.line;
+  j["window"] = windowJson(w);
+  j["velocity_commands_received_by_robot"] = sim_robot.counts().velocity_commands;
+  agent.stop();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -544,7 +596,7 @@ int main(int argc, char** argv) {
   int accuracy_trials = 0;
   double realtime_factor = 1.0;
   std::string noise = "realistic";
-  bool flood = false, flood_worker = false;
+  bool flood = false, flood_worker = false, ros2_path = false;
   double flood_rate = 20000.0, flood_seconds = 3.0;
   std::string worker_robot_id;
   CLI::App app{"clickgo-agent-probe: the agent's latency, CPU, memory and video figures"};
@@ -569,6 +621,8 @@ int main(int argc, char** argv) {
   app.add_option("--flood-seconds", flood_seconds, "Length of the flood")
       ->check(CLI::Range(1.0, 600.0));
   app.add_flag("--flood-worker", flood_worker)->group("");  // internal: the flooding process
+  app.add_flag("--ros2", ros2_path,
+               "Only the ROS 2 path: the agent on the simulator served as a ROS 2 robot");
   app.add_option("--robot-id", worker_robot_id)->group("");
   CLI11_PARSE(app, argc, argv);
   if (flood_worker) {
@@ -578,7 +632,9 @@ int main(int argc, char** argv) {
   world = clickgo::service::resolveResource(world, "worlds");
   Figures fig;
   try {
-    if (flood) {
+    if (ros2_path) {
+      phaseRos2(robot, world, domain + 4, seconds > 10.0 ? 10.0 : seconds, fig);
+    } else if (flood) {
       phaseFlood(robot, world, domain + 3, flood_rate, flood_seconds, fig);
     } else if (accuracy_trials > 0) {
       phaseAccuracy(robot, world, accuracy_trials, domain + 2, realtime_factor, noise, fig);

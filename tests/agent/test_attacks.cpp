@@ -173,6 +173,24 @@ TEST_F(Attacks, OnlyTheControllerResumesAndAnotherTakesOverWhenItIsGone) {
   EXPECT_GE(test::waitUntil([&] { return agent_->snapshot().commanded_v_mps > 0.05; }, 5.0), 0.0);
 }
 
+TEST_F(Attacks, AGoalSentRightAfterTakeControlIsAccepted) {
+  a_->sendControl(Command::release_control);
+  ASSERT_GE(test::waitUntil([&] { return agent_->snapshot().controller_id.empty(); }, 3.0), 0.0);
+  transport::VideoFrame frame;
+  ASSERT_TRUE(b_->waitForFrame(10.0, &frame));
+  transport::RobotDescription d;
+  ASSERT_TRUE(a_->waitForDescription(5.0, &d));
+  const auto px = test::pixelOf(d, frame, {2.0, 0.0}, {0.0, 0.0, 0.0});
+  ASSERT_TRUE(px.has_value());
+  // No wait between the two: the agent takes them in order.
+  b_->sendControl(Command::take_control);
+  b_->sendGoal(31, frame.frame_id, px->u, px->v);
+  EXPECT_GE(test::waitUntil([&] { return agent_->snapshot().nav_state == "navigating"; }, 5.0),
+            0.0)
+      << log_.str();
+  EXPECT_EQ(agent_->snapshot().controller_id, "rogue-b");
+}
+
 TEST_F(Attacks, AFloodIsBoundedAndAStopStillWorks) {
   aDrives();
   std::thread flood([&] {

@@ -356,10 +356,10 @@ struct AgentService::Impl {
       return;
     }
     std::optional<core::CommandRefusal> r;
-    if (c.command == C::take_control) {
-      r = arbiter.takeControl(in.from);
-    } else if (c.command == C::release_control) {
-      r = arbiter.releaseControl(in.from);
+    if (c.command == C::take_control || c.command == C::release_control) {
+      r = c.command == C::take_control ? arbiter.takeControl(in.from)
+                                       : arbiter.releaseControl(in.from);
+      inbox.setController(arbiter.controllerParticipant());  // before its next command
     } else {
       r = arbiter.admit(in.from, CommandStream::control, c.stamp_s, c.seq);
     }

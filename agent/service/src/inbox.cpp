@@ -16,8 +16,8 @@ void Inbox::setController(const std::string& participant) {
 }
 
 bool Inbox::countNotInControl(const Inbound& in, PerConsole& pc) const {
-  if (!controller_.empty() && in.from.participant == controller_) {
-    return false;
+  if ((!controller_.empty() && in.from.participant == controller_) || pc.take_queued) {
+    return false;  // in control, or asking for it just before: the arbiter decides in order
   }
   if (std::holds_alternative<transport::CmdGoal>(in.message)) {
     ++pc.goals_not_in_control;
@@ -105,6 +105,8 @@ void Inbox::post(Inbound in) {
                 ++pc.goals;
               }
             } else if constexpr (std::is_same_v<T, transport::CmdControl>) {
+              pc.take_queued =
+                  pc.take_queued || m.command == transport::CmdControl::Command::take_control;
               if (m.command == transport::CmdControl::Command::stop) {
                 if (pc.stop) {
                   queued = false;  // one stop queued already: a second changes nothing

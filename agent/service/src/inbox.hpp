@@ -97,6 +97,7 @@ class Inbox {
     std::optional<std::size_t> velocity, heartbeat, stop;  ///< index in items_
     std::size_t goals = 0, controls = 0, rejected = 0;
     bool writer_gone = false;
+    bool take_queued = false;  ///< a take_control is queued: what follows is not counted
     std::uint64_t goals_over = 0, controls_over = 0;
     std::uint64_t goals_not_in_control = 0, velocity_not_in_control = 0,
                   controls_not_in_control = 0;

@@ -18,15 +18,16 @@ target_link_libraries(clickgo_ros2
           clickgo_warnings)
 
 # The simulator as a ROS 2 robot: its own library, so a real robot's agent does not link
-# the simulator through clickgo::ros2.
+# the simulator through clickgo::ros2. clickgo::sim is public: the options take a sim::World
+# and sim::SimOptions, and the bench reads the ground truth from the sim::Simulator.
 add_library(clickgo_ros2_sim STATIC src/sim_robot.cpp)
 add_library(clickgo::ros2_sim ALIAS clickgo_ros2_sim)
 target_include_directories(clickgo_ros2_sim
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(clickgo_ros2_sim
-  PUBLIC clickgo::ros2 clickgo::core
-  PRIVATE clickgo::sim clickgo_ros2_idl opencv_imgcodecs spdlog::spdlog Threads::Threads
+  PUBLIC clickgo::ros2 clickgo::core clickgo::sim
+  PRIVATE clickgo_ros2_idl opencv_imgcodecs spdlog::spdlog Threads::Threads
           clickgo_warnings)
 
 add_executable(clickgo-ros2-robot tools/ros2_robot_main.cpp)

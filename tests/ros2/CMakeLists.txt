@@ -2,7 +2,8 @@
 # process in a namespace of its own; the raw peers use the generated ROS 2 types directly.
 add_executable(test_ros2
   test_drivers.cpp
-  test_sim_robot.cpp)
+  test_sim_robot.cpp
+  test_sim_robot_stepped.cpp)
 target_link_libraries(test_ros2 PRIVATE clickgo::ros2 clickgo::ros2_sim clickgo_ros2_idl opencv_imgcodecs
   GTest::gtest_main clickgo_warnings)
 target_compile_definitions(test_ros2 PRIVATE

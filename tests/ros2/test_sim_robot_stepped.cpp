@@ -193,6 +193,16 @@ TEST(Ros2SimRobotStepped, CmdVelIsCountedTimedAndAppliedInLaterSteps) {
   EXPECT_NEAR(robot.truePose().y_m, start.y_m, 0.01);
   EXPECT_GT(robot.simulator().pathLength_m(), 0.1);
   EXPECT_FALSE(robot.simulator().collided());
+
+  // Joint commands: counted once applied, so a lockstep caller can wait for them too.
+  Ros2Joints joints(participant, robot.jointOrder());
+  ASSERT_TRUE(waitFor([&] { return joints.matchedCommandReaders() >= 1; }));
+  EXPECT_FALSE(robot.waitForJointCommands(1, 0.05));
+  joints.commandJoints({{"pan", 20.0}, {"tilt", -5.0}});
+  ASSERT_TRUE(robot.waitForJointCommands(1, 10.0));
+  EXPECT_NEAR(robot.simulator().joints().at("pan"), 20.0, 1e-9);
+  EXPECT_NEAR(robot.simulator().joints().at("tilt"), -5.0, 1e-9);
+  EXPECT_EQ(robot.counts().joint_commands, 1u);
 }
 
 TEST(Ros2SimRobotStepped, TheSameSeedAndCommandsGiveTheSameRun) {

@@ -3,7 +3,7 @@ add_library(clickgo_bench_lib STATIC src/runner.cpp src/paper.cpp)
 target_include_directories(clickgo_bench_lib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(clickgo_bench_lib
-  PUBLIC clickgo::nav clickgo::sim nlohmann_json::nlohmann_json
+  PUBLIC clickgo::cycle clickgo::nav clickgo::sim nlohmann_json::nlohmann_json
   PRIVATE clickgo_warnings)
 
 add_executable(clickgo-bench src/main.cpp)

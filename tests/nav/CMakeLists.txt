@@ -6,7 +6,8 @@ add_executable(test_nav
   test_goal_pipeline.cpp
   test_navigation.cpp
   test_goal_refiner.cpp
-  test_bench_report.cpp)
+  test_bench_report.cpp
+  test_control_cycle.cpp)
 target_compile_definitions(test_nav PRIVATE
   CLICKGO_TEST_RESOURCES="${CLICKGO_RESOURCE_DIR}"
   CLICKGO_NAV_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -33,22 +33,21 @@ SimRig::SimRig(const sim::World& w, sim::NoiseKind noise, std::uint64_t seed, bo
     : robot(webot()),
       world_def(w),
       simulator(w, robot, options(noise, seed, render)),
-      controller(simulator.clock(), robot, ControllerConfig{}) {}
+      loop(simulator, robot, simulator.clock(), simulator.clock(),
+           cycle::CycleConfig{ControllerConfig{}, cycle::safetyConfigFor(robot), 0.05}),
+      controller(loop.controller()) {
+  loop.supervisor().setLink(core::LinkState::up);
+}
 
 VelocityCommand SimRig::cycle(double dt_s, std::optional<VelocityCommand> drive) {
   simulator.step(dt_s);
-  if (auto o = simulator.latestOdometry())
-    controller.onOdometry(*o);
-  if (auto s = simulator.takeScan())
-    controller.onScan(*s);
-  if (auto f = simulator.takeFrame()) {
-    controller.onFrame(*f);
-    last_frame = *f;
-  }
-  const VelocityCommand cmd = controller.tick();
-  const VelocityCommand out = drive ? *drive : cmd;
-  simulator.commandVelocity(out.v_mps, out.w_radps);
-  return cmd;
+  const cycle::Sensed& in = loop.sense();
+  if (in.frame)
+    last_frame = *in.frame;
+  const cycle::CycleOutput& out = loop.act(true);  // every cycle is a navigation tick
+  if (drive)
+    simulator.commandVelocity(drive->v_mps, drive->w_radps);
+  return out.nav;
 }
 
 NavState SimRig::runUntilDone(double max_s) {

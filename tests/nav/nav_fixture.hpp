@@ -7,6 +7,7 @@
 #include <string>
 
 #include "clickgo/core/robot_config.hpp"
+#include "clickgo/cycle/control_cycle.hpp"
 #include "clickgo/nav/controller.hpp"
 #include "clickgo/sim/simulator.hpp"
 #include "clickgo/sim/world.hpp"
@@ -17,12 +18,13 @@ std::string resource(const std::string& relative);
 core::RobotConfig webot();
 sim::World world(const std::string& name);  ///< resources/worlds/NAME.yaml (or test/NAME)
 
-/// A simulator driving a Controller, as the agent does, on the simulator's clock.
+/// The robot's control cycle (navigation and safety) on a simulator, as the agent runs it,
+/// on the simulator's clock; the link is up (the test is the operator).
 struct SimRig {
   SimRig(const sim::World& w, sim::NoiseKind noise = sim::NoiseKind::ideal, std::uint64_t seed = 1,
          bool render = false);
-  /// One control period: step the sim, feed the controller, tick, send the command.
-  /// When drive is set, that command goes to the robot instead of the controller's.
+  /// One control period: step the sim, one control cycle. Returns the navigator's command;
+  /// when drive is set, that command goes to the robot instead of the cycle's.
   VelocityCommand cycle(double dt_s = 0.05, std::optional<VelocityCommand> drive = {});
   /// Runs until the state is final (arrived, failed, cancelled) or the time passes.
   NavState runUntilDone(double max_s);
@@ -32,7 +34,8 @@ struct SimRig {
   core::RobotConfig robot;
   sim::World world_def;
   sim::Simulator simulator;
-  Controller controller;
+  cycle::ControlCycle loop;
+  Controller& controller;  ///< loop's
 };
 
 }  // namespace clickgo::nav::test

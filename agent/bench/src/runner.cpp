@@ -11,6 +11,7 @@
 #include <random>
 #include <sstream>
 
+#include "clickgo/cycle/control_cycle.hpp"
 #include "clickgo/nav/controller.hpp"
 #include "clickgo/nav/goal_refiner.hpp"
 
@@ -80,12 +81,18 @@ TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
   so.render_camera = false;  // the operator clicks through truePixelOf
   sim::Simulator simulator(world, robot, so);
 
-  nav::ControllerConfig cc;
-  cc.navigator_ini = options.navigator_ini;
-  cc.ptg_cache_dir = options.ptg_cache_dir;
-  cc.use_scan_matching = options.use_scan_matching;
+  // The robot's own control cycle, safety included; no console: the link is up, the bench
+  // is the operator.
+  cycle::CycleConfig cc;
+  cc.controller.navigator_ini = options.navigator_ini;
+  cc.controller.ptg_cache_dir = options.ptg_cache_dir;
+  cc.controller.use_scan_matching = options.use_scan_matching;
+  cc.safety = cycle::safetyConfigFor(robot);
+  cc.nav_period_s = options.control_period_s;
   const auto t_init = WallClock::now();
-  nav::Controller controller(simulator.clock(), robot, cc);
+  cycle::ControlCycle loop(simulator, robot, simulator.clock(), simulator.clock(), cc);
+  nav::Controller& controller = loop.controller();
+  loop.supervisor().setLink(safety::LinkState::up);
   r.init_time_s = seconds(WallClock::now() - t_init);
 
   std::mt19937_64 click_rng(so.seed ^ 0x9e3779b97f4a7c15ULL);
@@ -105,25 +112,29 @@ TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
     f.bgr = simulator.renderNow();
     return f;
   };
+  // Rendering (the simulator's, not the robot's work) is done in the frame hook and not
+  // counted in the cycle's time.
+  double render_wall_s = 0.0, render_cpu_s = 0.0;
+  loop.setFrameHook([&](agent::CameraFrame& f) {
+    if (f.bgr.empty() && controller.wantsFrameImage()) {
+      const auto w0 = WallClock::now();
+      const double cpu0 = threadCpuSeconds();
+      f = renderedNow(f.frame_id);
+      render_wall_s += seconds(WallClock::now() - w0);
+      render_cpu_s += threadCpuSeconds() - cpu0;
+    }
+  });
   auto cycle = [&]() {
     simulator.step(dt);
-    std::optional<agent::CameraFrame> frame = simulator.takeFrame();
-    if (frame && frame->bgr.empty() && controller.wantsFrameImage())
-      frame = renderedNow(frame->frame_id);
+    render_wall_s = render_cpu_s = 0.0;
     const auto c0 = WallClock::now();
     const double cpu0 = threadCpuSeconds();
-    if (auto o = simulator.latestOdometry())
-      controller.onOdometry(*o);
-    if (auto s = simulator.takeScan())
-      controller.onScan(*s);
-    if (frame) {
-      controller.onFrame(*frame);
-      latest_frame = frame->frame_id;
-    }
-    const nav::VelocityCommand cmd = controller.tick();
-    r.cycle_cpu_times_s.push_back(threadCpuSeconds() - cpu0);
-    r.cycle_times_s.push_back(seconds(WallClock::now() - c0));
-    simulator.commandVelocity(cmd.v_mps, cmd.w_radps);
+    const cycle::Sensed& in = loop.sense();
+    if (in.frame)
+      latest_frame = in.frame->frame_id;
+    loop.act();
+    r.cycle_cpu_times_s.push_back(threadCpuSeconds() - cpu0 - render_cpu_s);
+    r.cycle_times_s.push_back(seconds(WallClock::now() - c0) - render_wall_s);
   };
   const int settle_steps = static_cast<int>(std::ceil(options.settle_s / dt));
   for (int i = 0; i < settle_steps; ++i)

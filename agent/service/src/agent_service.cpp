@@ -16,6 +16,7 @@
 #include <variant>
 
 #include "clickgo/agent/clock.hpp"
+#include "clickgo/cycle/control_cycle.hpp"
 #include "clickgo/nav/controller.hpp"
 #include "clickgo/safety/supervisor.hpp"
 #include "clickgo/service/control_arbiter.hpp"
@@ -40,7 +41,6 @@ class SystemClock final : public agent::Clock {
 };
 
 constexpr double kControlPeriodS = 0.01;   // wall time between control iterations
-constexpr double kNavPeriodS = 0.05;       // navigation tick (sim time), 20 Hz
 constexpr double kOdomPeriodS = 0.05;      // odometry publication (sim time)
 constexpr double kStatusPeriodS = 0.5;     // nav_status at least at 2 Hz (wall)
 constexpr double kRefusalStatusS = 0.05;   // a refusal's status at most at 20 Hz (wall)
@@ -65,8 +65,9 @@ struct AgentService::Impl {
         hw(dynamic_cast<hardware::HardwareDriver*>(driver_owner.get())),
         sensor_clock(sim != nullptr ? sim->clock() : static_cast<const agent::Clock&>(wall)),
         start_wall_s(wall.now_s()),
-        controller(sensor_clock, robot, detail::controllerConfig(o)),
-        supervisor(steady, robot.footprint_m, detail::safetyConfig(robot), &sensor_clock),
+        cycle(driver, robot, steady, sensor_clock, detail::cycleConfig(o, robot)),
+        controller(cycle.controller()),
+        supervisor(cycle.supervisor()),
         robot_id(o.robot_id.empty() ? robot.name : o.robot_id),
         arbiter(steady, wall, robot_id),
         node(detail::nodeOptions(o, robot_id)) {
@@ -167,8 +168,7 @@ struct AgentService::Impl {
     }
     video->stop();
     std::lock_guard<std::mutex> lock(mutex);
-    driver.commandVelocity(0.0, 0.0);
-    commanded_v = commanded_w = 0.0;
+    cycle.halt();
     log.write(logTime(), "stop", {{"cause", "shutdown"}});
     logTruth();
   }
@@ -203,8 +203,7 @@ struct AgentService::Impl {
         } catch (const std::exception& e) {
           // Nothing may end this thread (std::terminate): hold the robot still and go on.
           spdlog::error("control iteration failed: {}", e.what());
-          driver.commandVelocity(0.0, 0.0);
-          commanded_v = commanded_w = 0.0;
+          cycle.halt();
         }
       }
       if (now >= next_wake) {
@@ -227,14 +226,11 @@ struct AgentService::Impl {
       }
     }
     const double t = sensor_clock.now_s();
-    readSensors(t);
+    publishSensed(cycle.sense(), t);
     // Rendering a frame takes a few milliseconds: take what arrived meanwhile too.
     tick_now = drainInbox() || tick_now;
-    if (tick_now || t >= next_nav_tick_s) {
-      nav_cmd = controller.tick();
-      next_nav_tick_s = t + kNavPeriodS;
-    }
-    applySafety();
+    updateControl();
+    applySafety(cycle.act(tick_now));
     publishPeriodic(t);
   }
 
@@ -429,14 +425,9 @@ struct AgentService::Impl {
     return wall.now_s() - (sim->time_s() - stamp_s) / options.realtime_factor;
   }
 
-  void readSensors(double t) {
-    if (auto odom = driver.latestOdometry()) {
-      controller.onOdometry(*odom);
-      if (odom->stamp_s != last_odom.stamp_s || !odom_seen) {
-        supervisor.onOdometry();  // a new sample (the driver gives the latest again)
-      }
-      odom_seen = true;
-      last_odom = *odom;
+  /// What the cycle read from the driver, on the wire.
+  void publishSensed(const cycle::Sensed& in, double t) {
+    if (const auto& odom = in.odometry) {
       if (t >= next_odom_s) {
         next_odom_s = t + kOdomPeriodS;
         transport::Odometry o;
@@ -447,15 +438,12 @@ struct AgentService::Impl {
         odometry_w->write(o);
       }
     }
-    if (auto scan = driver.takeScan()) {
-      controller.onScan(*scan);
-      supervisor.onScan(*scan);
+    if (const auto& scan = in.scan) {
       scan_w->write(detail::scanMessage(
           *scan, wallStamp(scan->stamp_s),
           controller.poseAt(scan->stamp_s).value_or(controller.pose())));
     }
-    if (auto frame = driver.takeFrame()) {
-      controller.onFrame(*frame);
+    if (const auto& frame = in.frame) {
       video->submit(detail::frameMessage(
                         *frame, wallStamp(frame->stamp_s),
                         controller.poseAt(frame->stamp_s).value_or(controller.pose())),
@@ -490,24 +478,12 @@ struct AgentService::Impl {
     }
   }
 
-  void applySafety() {
-    updateControl();
-    const nav::NavStatusInfo st = controller.status();
-    const safety::SafetyOutput out =
-        supervisor.update(nav_cmd.v_mps, nav_cmd.w_radps, core::isGoalDriving(st.state));
-    if (out.cancel_goal) {
-      controller.cancel();
-      nav_cmd = {};
+  /// What safety decided in this cycle: status and logs.
+  void applySafety(const cycle::CycleOutput& cycle_out) {
+    const safety::SafetyOutput& out = cycle_out.safety;
+    if (cycle_out.goal_changed) {
       status_dirty = true;
     }
-    if (out.suspend_goal) {
-      controller.suspend("link lost");
-      nav_cmd = {};
-      status_dirty = true;
-    }
-    driver.commandVelocity(out.v_mps, out.w_radps);
-    commanded_v = out.v_mps;
-    commanded_w = out.w_radps;
     if (out.stop_cause != stop_cause) {
       status_dirty = true;  // "stopped: CAUSE" reaches the console at once, logged or not
     }
@@ -610,9 +586,9 @@ struct AgentService::Impl {
     AgentSnapshot s;
     s.sim_time_s = logTime();
     s.true_pose = sim != nullptr ? sim->truePose() : controller.pose();
-    s.commanded_v_mps = commanded_v;
-    s.commanded_w_radps = commanded_w;
-    s.true_v_mps = last_odom.v_mps;
+    s.commanded_v_mps = cycle.commandedV_mps();
+    s.commanded_w_radps = cycle.commandedW_radps();
+    s.true_v_mps = cycle.sensed().odometry ? cycle.sensed().odometry->v_mps : 0.0;
     const auto st = controller.status();
     s.nav_state = nav::navStateName(st.state);
     s.goal_id = st.goal_id;
@@ -645,8 +621,9 @@ struct AgentService::Impl {
   hardware::HardwareDriver* hw;     ///< the real robot's streams, or nullptr in simulation
   const agent::Clock& sensor_clock;  ///< the driver's stamps: simulated or system time
   double start_wall_s;
-  nav::Controller controller;
-  safety::Supervisor supervisor;
+  cycle::ControlCycle cycle;
+  nav::Controller& controller;      ///< cycle's
+  safety::Supervisor& supervisor;  ///< cycle's
   std::string robot_id;
   ControlArbiter arbiter;
   transport::Node node;
@@ -671,12 +648,9 @@ struct AgentService::Impl {
   std::thread control_thread;
   std::unique_ptr<detail::VideoEncoder> video;
 
-  nav::VelocityCommand nav_cmd;
-  agent::OdometrySample last_odom;
-  bool odom_seen = false, last_camera_stale = false;
-  double commanded_v = 0.0, commanded_w = 0.0;
+  bool last_camera_stale = false;
   std::string stop_cause;
-  double next_nav_tick_s = 0.0, next_odom_s = 0.0, next_truth_s = 0.0;
+  double next_odom_s = 0.0, next_truth_s = 0.0;
   double next_status_s = 0.0, next_path_s = 0.0, next_heartbeat_s = 0.0;
   bool status_dirty = true;
   nav::NavStatusInfo last_status;
@@ -746,6 +720,10 @@ std::vector<double> AgentService::takeControlPeriods() {
   std::vector<double> out;
   out.swap(impl_->control_periods);
   return out;
+}
+cycle::CycleTimings AgentService::takeCycleTimings() {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->cycle.takeTimings();
 }
 const std::string& AgentService::robotId() const {
   return impl_->robot_id;

@@ -18,15 +18,10 @@ std::unique_ptr<agent::RobotDriver> makeHardware(hardware::HardwareParts parts,
   return std::make_unique<hardware::HardwareDriver>(std::move(parts), wall);
 }
 
-nav::ControllerConfig controllerConfig(const AgentOptions& o) {
-  nav::ControllerConfig c;
-  c.navigator_ini = o.navigator_ini;
-  return c;
-}
-
-safety::SafetyConfig safetyConfig(const core::RobotConfig& r) {
-  safety::SafetyConfig c;
-  c.governor = safety::governorConfigFor(r);
+cycle::CycleConfig cycleConfig(const AgentOptions& o, const core::RobotConfig& robot) {
+  cycle::CycleConfig c;
+  c.controller.navigator_ini = o.navigator_ini;
+  c.safety = cycle::safetyConfigFor(robot);
   return c;
 }
 

@@ -6,9 +6,8 @@
 #include <string>
 
 #include "clickgo/agent/robot_driver.hpp"
+#include "clickgo/cycle/control_cycle.hpp"
 #include "clickgo/hardware/hardware_driver.hpp"
-#include "clickgo/nav/controller.hpp"
-#include "clickgo/safety/supervisor.hpp"
 #include "clickgo/service/agent_options.hpp"
 #include "clickgo/transport/node.hpp"
 
@@ -19,8 +18,8 @@ std::unique_ptr<agent::RobotDriver> makeSimulator(const AgentOptions& o,
                                                   const core::RobotConfig& robot);
 std::unique_ptr<agent::RobotDriver> makeHardware(hardware::HardwareParts parts,
                                                  const agent::Clock& wall);
-nav::ControllerConfig controllerConfig(const AgentOptions& o);
-safety::SafetyConfig safetyConfig(const core::RobotConfig& r);
+/// The control cycle of the options and the robot file.
+cycle::CycleConfig cycleConfig(const AgentOptions& o, const core::RobotConfig& robot);
 transport::NodeOptions nodeOptions(const AgentOptions& o, const std::string& robot_id);
 
 }  // namespace clickgo::service::detail

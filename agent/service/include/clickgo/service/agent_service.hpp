@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "clickgo/core/types.hpp"
+#include "clickgo/cycle/control_cycle.hpp"
 #include "clickgo/hardware/hardware_driver.hpp"
 #include "clickgo/service/agent_options.hpp"
 
@@ -75,6 +76,9 @@ class AgentService {
   hardware::StreamReport waitForHardware(double timeout_s);
   /// @brief Steady seconds between the control iterations since the last call (figures).
   std::vector<double> takeControlPeriods();
+  /// @brief The control cycle's timings since the last call (figures): computation, age of
+  /// each odometry sample when a cycle took it, the steady time of each base command.
+  cycle::CycleTimings takeCycleTimings();
   const std::string& robotId() const;
   /// @brief A world point's pixel in the true camera now (tests: where to click).
   bool truePixelOf(const Eigen::Vector2d& world_point_m, core::Pixel* pixel) const;

@@ -10,3 +10,11 @@ add_executable(clickgo-bench src/main.cpp)
 target_compile_definitions(clickgo-bench PRIVATE CLICKGO_RESOURCES="${CLICKGO_RESOURCE_DIR}")
 target_link_libraries(clickgo-bench PRIVATE clickgo_bench_lib CLI11::CLI11 spdlog::spdlog
   clickgo_warnings)
+
+# clickgo-bench --via ros2: the trials through the ROS 2 wire (simulated ROS 2 robot, the
+# agent's ROS 2 drivers).
+add_library(clickgo_bench_ros2 STATIC src/ros2_rig.cpp)
+target_link_libraries(clickgo_bench_ros2
+  PUBLIC clickgo_bench_lib
+  PRIVATE clickgo::ros2 clickgo::ros2_sim clickgo::hardware clickgo_warnings)
+target_link_libraries(clickgo-bench PRIVATE clickgo_bench_ros2)

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "clickgo/bench/ros2_rig.hpp"
 #include "clickgo/bench/runner.hpp"
 #include "clickgo/core/robot_config.hpp"
 #include "clickgo/sim/world.hpp"
@@ -42,6 +43,16 @@ int main(int argc, char** argv) {
                "the paper's rows beside them on its worlds");
   app.add_flag("--direct-goal", direct_goal,
                "give the world's goal on the floor instead of a simulated click");
+  std::string via = "direct";
+  app.add_option("--via", via,
+                 "direct: the simulator is the agent's driver; ros2: the simulator served as a "
+                 "ROS 2 robot, driven through the agent's ROS 2 drivers (loopback, lockstep)")
+      ->check(CLI::IsMember({"direct", "ros2"}))
+      ->capture_default_str();
+  bench::Ros2RigOptions ros2;
+  app.add_option("--ros2-domain", ros2.domain_id, "ROS 2 domain of --via ros2")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -62,9 +73,11 @@ int main(int argc, char** argv) {
     options.seed = seed;
     options.operator_click = !direct_goal;
     options.navigator_ini = nav_config;
+    options.via = via;
+    const bench::RigFactory rig = via == "ros2" ? bench::ros2Rig(ros2) : bench::RigFactory{};
     std::vector<bench::TrialResult> results;
     for (int i = 0; i < trials; ++i) {
-      results.push_back(bench::runTrial(world, robot, options, i));
+      results.push_back(bench::runTrial(world, robot, options, i, rig));
       const auto& r = results.back();
       std::cerr << "\r[" << (i + 1) << "/" << trials << "] " << world.name << ": "
                 << (r.success ? "ok" : r.reason) << ", err " << r.posError() * 100 << " cm, t "

@@ -57,7 +57,27 @@ double percentile(std::vector<double> v, double q) {
   return v[std::min(i, v.size() - 1)];
 }
 
+/// The simulator is the driver; nothing between them.
+class DirectRig final : public TrialRig {
+ public:
+  DirectRig(const sim::World& world, const core::RobotConfig& robot, const sim::SimOptions& o)
+      : sim_(world, robot, o) {}
+  sim::Simulator& simulator() override { return sim_; }
+  agent::RobotDriver& driver() override { return sim_; }
+  const agent::Clock& sensorClock() override { return sim_.clock(); }
+  void step(double dt_s) override { sim_.step(dt_s); }
+  bool framesCarryImages() const override { return false; }
+
+ private:
+  sim::Simulator sim_;
+};
+
 }  // namespace
+
+std::unique_ptr<TrialRig> directRig(const sim::World& world, const core::RobotConfig& robot,
+                                    const sim::SimOptions& options) {
+  return std::make_unique<DirectRig>(world, robot, options);
+}
 
 double TrialResult::posError() const {
   return std::hypot(dx_m, dy_m);
@@ -73,13 +93,15 @@ double minTime(double distance_m, double max_speed_mps, double max_accel_mps2) {
 }
 
 TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
-                     const RunOptions& options, int trial_index) {
+                     const RunOptions& options, int trial_index, const RigFactory& make_rig) {
   TrialResult r;
   sim::SimOptions so;
   so.noise = options.noise;
   so.seed = options.seed * 1000003ULL + static_cast<std::uint64_t>(trial_index);
   so.render_camera = false;  // the operator clicks through truePixelOf
-  sim::Simulator simulator(world, robot, so);
+  const std::unique_ptr<TrialRig> rig =
+      make_rig ? make_rig(world, robot, so) : directRig(world, robot, so);
+  sim::Simulator& simulator = rig->simulator();
 
   // The robot's own control cycle, safety included; no console: the link is up, the bench
   // is the operator.
@@ -90,7 +112,7 @@ TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
   cc.safety = cycle::safetyConfigFor(robot);
   cc.nav_period_s = options.control_period_s;
   const auto t_init = WallClock::now();
-  cycle::ControlCycle loop(simulator, robot, simulator.clock(), simulator.clock(), cc);
+  cycle::ControlCycle loop(rig->driver(), robot, rig->sensorClock(), rig->sensorClock(), cc);
   nav::Controller& controller = loop.controller();
   loop.supervisor().setLink(safety::LinkState::up);
   r.init_time_s = seconds(WallClock::now() - t_init);
@@ -116,7 +138,7 @@ TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
   // counted in the cycle's time.
   double render_wall_s = 0.0, render_cpu_s = 0.0;
   loop.setFrameHook([&](agent::CameraFrame& f) {
-    if (f.bgr.empty() && controller.wantsFrameImage()) {
+    if (!rig->framesCarryImages() && f.bgr.empty() && controller.wantsFrameImage()) {
       const auto w0 = WallClock::now();
       const double cpu0 = threadCpuSeconds();
       f = renderedNow(f.frame_id);
@@ -124,8 +146,9 @@ TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
       render_cpu_s += threadCpuSeconds() - cpu0;
     }
   });
+  std::uint64_t commands_sent = 0;
   auto cycle = [&]() {
-    simulator.step(dt);
+    rig->step(dt);
     render_wall_s = render_cpu_s = 0.0;
     const auto c0 = WallClock::now();
     const double cpu0 = threadCpuSeconds();
@@ -135,6 +158,7 @@ TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
     loop.act();
     r.cycle_cpu_times_s.push_back(threadCpuSeconds() - cpu0 - render_cpu_s);
     r.cycle_times_s.push_back(seconds(WallClock::now() - c0) - render_wall_s);
+    rig->commandsSent(++commands_sent);
   };
   const int settle_steps = static_cast<int>(std::ceil(options.settle_s / dt));
   for (int i = 0; i < settle_steps; ++i)
@@ -160,8 +184,8 @@ TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
     // The operator clicks on the latest frame, seen now (the robot is at rest); its image is
     // rendered only when the goal refiner can use it (far clicks: rendering is slow).
     const core::Pose2D at = simulator.truePose();
-    if (std::hypot(goal_xy.x() - at.x_m, goal_xy.y() - at.y_m) >=
-        nav::RefinerConfig{}.min_click_distance_m - 0.3) {
+    if (!rig->framesCarryImages() && std::hypot(goal_xy.x() - at.x_m, goal_xy.y() - at.y_m) >=
+                                         nav::RefinerConfig{}.min_click_distance_m - 0.3) {
       controller.onFrame(renderedNow(*latest_frame));
     }
     nav::ClickGoal click;
@@ -199,9 +223,10 @@ TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
       r.reason = "timeout";
     }
     // Let the robot come to rest (zero command) before measuring.
-    simulator.commandVelocity(0.0, 0.0);
+    rig->driver().commandVelocity(0.0, 0.0);
+    rig->commandsSent(++commands_sent);
     for (int i = 0; i < 6; ++i)
-      simulator.step(dt);
+      rig->step(dt);
   } else {
     r.final_state = "refused";
   }
@@ -216,6 +241,7 @@ TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
   r.dyaw_rad = core::wrapAngle(truth.yaw_rad - world.goal.yaw_rad);
   r.path_m = simulator.pathLength_m();
   r.collided = simulator.collided();
+  r.samples_lost = rig->samplesLost();
   bool inside = r.posError() <= 0.10;
   if (const sim::FloorMark* m = goalMark(world)) {
     inside = onMark(*m, {truth.x_m, truth.y_m});
@@ -281,6 +307,7 @@ nlohmann::json toJson(const sim::World& world, const std::string& robot_file,
   j["noise"] = options.noise == sim::NoiseKind::ideal ? "ideal" : "realistic";
   j["seed"] = options.seed;
   j["control_period_s"] = options.control_period_s;
+  j["via"] = options.via;
   nlohmann::json arr = nlohmann::json::array();
   for (const auto& t : trials) {
     arr.push_back({{"dx_m", t.dx_m},
@@ -292,7 +319,8 @@ nlohmann::json toJson(const sim::World& world, const std::string& robot_file,
                    {"success", t.success},
                    {"reason", t.reason},
                    {"goal_refinements", t.goal_refinements},
-                   {"final_state", t.final_state}});
+                   {"final_state", t.final_state},
+                   {"samples_lost", t.samples_lost}});
   }
   j["trials"] = arr;
   j["summary"] = {{"mean_pos_err_m", s.mean_pos_err_m},

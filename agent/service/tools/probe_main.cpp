@@ -36,17 +36,18 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <thread>
 
-#include "clickgo/core/projection.hpp"
-#include "clickgo/service/agent_service.hpp"
-#include "clickgo/service/console_client.hpp"
 #include "clickgo/core/hardware_config.hpp"
+#include "clickgo/core/projection.hpp"
 #include "clickgo/core/robot_config.hpp"
 #include "clickgo/ros2/sim_robot.hpp"
+#include "clickgo/service/agent_service.hpp"
+#include "clickgo/service/console_client.hpp"
 #include "clickgo/sim/world.hpp"
 #include "hardware_parts.hpp"
 
@@ -364,8 +365,8 @@ void phaseAccuracy(const std::string& robot, const std::string& world_file, int 
     }
     if (!ended || end.state != clickgo::core::NavState::arrived) {
       ++failed;
-      std::fprintf(stderr, "probe: trial %d: %s %s\n", i + 1, ended ? clickgo::core::navStateName(end.state) : "timeout",
-                   end.reason.c_str());
+      std::fprintf(stderr, "probe: trial %d: %s %s\n", i + 1,
+                   ended ? clickgo::core::navStateName(end.state) : "timeout", end.reason.c_str());
       continue;
     }
     ++arrived;
@@ -507,8 +508,8 @@ void phaseFlood(const std::string& robot, const std::string& world, int domain, 
   if (pid == 0) {
     dup2(out[1], STDOUT_FILENO);
     execl(bin.c_str(), bin.c_str(), "--flood-worker", "--domain", std::to_string(domain).c_str(),
-          "--robot-id", id.c_str(), "--flood-rate", std::to_string(rate).c_str(),
-          "--flood-seconds", std::to_string(seconds + 1.0).c_str(), static_cast<char*>(nullptr));
+          "--robot-id", id.c_str(), "--flood-rate", std::to_string(rate).c_str(), "--flood-seconds",
+          std::to_string(seconds + 1.0).c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   close(out[1]);
@@ -518,8 +519,7 @@ void phaseFlood(const std::string& robot, const std::string& world, int domain, 
     throw std::runtime_error("the flood worker did not start");
   }
   const auto refused0 = run.agent.snapshot().commands_refused;
-  std::fprintf(stderr, "probe: the same with %.0f samples/s from another participant ...\n",
-               rate);
+  std::fprintf(stderr, "probe: the same with %.0f samples/s from another participant ...\n", rate);
   sleepFor(0.5);
   measureWindow(run.agent, run.client, seconds - 0.5, during);
   std::uint64_t sent = 0;
@@ -543,6 +543,39 @@ void phaseFlood(const std::string& robot, const std::string& world, int domain, 
   j["with_flood"] = windowJson(during);
 }
 
+/// Latencies of a stream sent in order and received in order and complete (reliable): the
+/// i-th receipt is the (i + k)-th send for one offset k, the one that leaves no receipt
+/// before its send and the smallest latencies (the next offset adds a whole send period).
+std::vector<double> matchedLatencies(const std::vector<double>& sent_s,
+                                     const std::vector<double>& received_s) {
+  std::vector<double> best;
+  double best_median = std::numeric_limits<double>::infinity();
+  const long n = static_cast<long>(sent_s.size()), m = static_cast<long>(received_s.size());
+  for (long k = -std::min(m, 400L); k <= std::min(n, 400L); ++k) {
+    std::vector<double> lat;
+    bool causal = true;
+    for (long i = 0; i < m && causal; ++i) {
+      const long s = i + k;
+      if (s < 0 || s >= n) {
+        continue;
+      }
+      const double d =
+          received_s[static_cast<std::size_t>(i)] - sent_s[static_cast<std::size_t>(s)];
+      causal = d >= 0.0;
+      lat.push_back(d);
+    }
+    if (!causal || lat.size() < static_cast<std::size_t>(std::min(n, m) / 2 + 1)) {
+      continue;
+    }
+    const double med = percentile(lat, 0.5);
+    if (med < best_median) {
+      best_median = med;
+      best = std::move(lat);
+    }
+  }
+  return best;
+}
+
 /// The ROS 2 path: the simulator served as a ROS 2 robot in this process, the agent on the
 /// hardware file sim_ros2 (every stream over the ROS 2 wire), a console client.
 void phaseRos2(const std::string& robot_file, const std::string& world_file, int domain,
@@ -560,10 +593,9 @@ void phaseRos2(const std::string& robot_file, const std::string& world_file, int
   hw.ros2.domain = r.ros2.domain_id;
   hw.ros2.namespace_ = r.ros2.namespace_;
   std::ostringstream log;
-  clickgo::service::AgentService agent(
-      o, log,
-      clickgo::service::detail::makeHardwareParts(hw, clickgo::core::loadRobotConfig(robot_file),
-                                                  o));
+  clickgo::service::AgentService agent(o, log,
+                                       clickgo::service::detail::makeHardwareParts(
+                                           hw, clickgo::core::loadRobotConfig(robot_file), o));
   agent.start();
   const auto report = agent.waitForHardware(10.0);
   if (!report.ok) {
@@ -578,10 +610,28 @@ void phaseRos2(const std::string& robot_file, const std::string& world_file, int
   sleepFor(2.0);
   Window w;
   std::fprintf(stderr, "probe: control period and stop latency on the ROS 2 path ...\n");
+  const std::uint64_t received_before = sim_robot.counts().velocity_commands;
+  (void)agent.takeCycleTimings();
   measureWindow(agent, client, seconds, w);
+  const clickgo::cycle::CycleTimings timings = agent.takeCycleTimings();
+  sleepFor(0.2);  // the last commands reach the robot
+  const auto receipts = sim_robot.velocityCommandsSince(received_before);
+  std::vector<double> received;
+  for (const auto& r : receipts) {
+    received.push_back(r.received_steady_s);
+  }
   auto& j = fig.j["ros2"];
   j["startup"] = report.line;
   j["window"] = windowJson(w);
+  j["cycle_compute_ms_p50"] = 1000.0 * percentile(timings.compute_s, 0.5);
+  j["cycle_compute_ms_p99"] = 1000.0 * percentile(timings.compute_s, 0.99);
+  j["cycle_compute_ms_max"] = 1000.0 * percentile(timings.compute_s, 1.0);
+  j["odometry_to_cycle_ms_p50"] = 1000.0 * percentile(timings.odometry_age_s, 0.5);
+  j["odometry_to_cycle_ms_p99"] = 1000.0 * percentile(timings.odometry_age_s, 0.99);
+  const std::vector<double> wire = matchedLatencies(timings.command_steady_s, received);
+  j["cycle_to_cmd_vel_received_ms_p50"] = 1000.0 * percentile(wire, 0.5);
+  j["cycle_to_cmd_vel_received_ms_p99"] = 1000.0 * percentile(wire, 0.99);
+  j["cmd_vel_matched"] = wire.size();
   j["velocity_commands_received_by_robot"] = sim_robot.counts().velocity_commands;
   agent.stop();
 }

@@ -4,11 +4,15 @@
 /// in-process and faster than real time, with a simulated operator clicking the goal.
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "clickgo/agent/clock.hpp"
+#include "clickgo/agent/robot_driver.hpp"
 #include "clickgo/core/robot_config.hpp"
 #include "clickgo/sim/simulator.hpp"
 #include "clickgo/sim/world.hpp"
@@ -25,7 +29,41 @@ struct RunOptions {
   std::string ptg_cache_dir;       ///< empty = per-configuration temp dir
   bool use_scan_matching = true;
   bool operator_click = true;  ///< false: the goal is given on the floor (no camera)
+  std::string via = "direct";  ///< the rig, for the report: direct | ros2
 };
+
+/// @brief What a trial drives: the simulated robot, directly (the simulator is the driver)
+/// or through a wire (the simulator served as a ROS 2 robot, the agent's ROS 2 drivers).
+/// The control cycle and the simulated operator are the same either way.
+class TrialRig {
+ public:
+  virtual ~TrialRig() = default;
+  /// @brief Ground truth (true pose, true camera, contacts, path length).
+  virtual sim::Simulator& simulator() = 0;
+  /// @brief What the robot's control cycle reads and commands.
+  virtual agent::RobotDriver& driver() = 0;
+  /// @brief The clock of the driver's stamps.
+  virtual const agent::Clock& sensorClock() = 0;
+  /// @brief Advances the robot by dt_s; what its sensors produced has reached driver() on
+  /// return.
+  virtual void step(double dt_s) = 0;
+  /// @brief `count` base commands were sent in all: on return they have reached the robot.
+  virtual void commandsSent(std::uint64_t count) { (void)count; }
+  /// @brief Camera frames arrive with their image (else the bench renders the image when the
+  /// navigator wants one, outside the cycle's time).
+  virtual bool framesCarryImages() const = 0;
+  /// @brief Samples a wire lost (best effort) after the robot settled; 0 directly.
+  virtual std::uint64_t samplesLost() const { return 0; }
+};
+
+/// @brief Makes the rig of one trial from the world, the robot and the trial's simulator
+/// options (noise, seed).
+using RigFactory = std::function<std::unique_ptr<TrialRig>(
+    const sim::World&, const core::RobotConfig&, const sim::SimOptions&)>;
+
+/// @brief The simulator as the driver, in this thread (the default).
+std::unique_ptr<TrialRig> directRig(const sim::World& world, const core::RobotConfig& robot,
+                                    const sim::SimOptions& options);
 
 /// @brief One trial (SPEC §2 fields plus diagnostics).
 struct TrialResult {
@@ -44,6 +82,7 @@ struct TrialResult {
   double cpu_time_s = 0.0;                ///< thread CPU time of the run (without the init)
   double init_time_s = 0.0;               ///< wall time of the controller construction
   int goal_refinements = 0;               ///< goal refined from closer frames (far clicks)
+  std::uint64_t samples_lost = 0;         ///< sensor samples a wire lost (TrialRig)
   double posError() const;
 };
 
@@ -71,10 +110,10 @@ struct PaperFigures {
 /// @brief Time-optimal straight line of `distance_m` under speed and acceleration limits.
 double minTime(double distance_m, double max_speed_mps, double max_accel_mps2);
 
-/// @brief Runs one trial. Never throws for a failing trial (the result says why); throws
-/// core::ConfigError for a bad configuration.
+/// @brief Runs one trial on the rig `make_rig` makes (empty: directRig). Never throws for a
+/// failing trial (the result says why); throws core::ConfigError for a bad configuration.
 TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
-                     const RunOptions& options, int trial_index);
+                     const RunOptions& options, int trial_index, const RigFactory& make_rig = {});
 
 Summary summarize(const sim::World& world, const core::RobotConfig& robot,
                   const std::vector<TrialResult>& trials);

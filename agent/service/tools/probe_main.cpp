@@ -617,8 +617,8 @@ void phaseRos2(const std::string& robot_file, const std::string& world_file, int
   sleepFor(0.2);  // the last commands reach the robot
   const auto receipts = sim_robot.velocityCommandsSince(received_before);
   std::vector<double> received;
-  for (const auto& r : receipts) {
-    received.push_back(r.received_steady_s);
+  for (const auto& receipt : receipts) {
+    received.push_back(receipt.received_steady_s);
   }
   auto& j = fig.j["ros2"];
   j["startup"] = report.line;

@@ -15,10 +15,14 @@ core::Pose2D lidarPose(const core::RobotConfig& r) {
   return {r.lidar.x_m, r.lidar.y_m, r.lidar.yaw_deg * 3.14159265358979323846 / 180.0};
 }
 
+/// The position controller's joints in the robot file's chain order (base to camera), the
+/// order a ros2_control forward command controller is usually configured in.
 std::vector<std::string> jointOrder(const core::RobotConfig& r) {
   std::vector<std::string> names;
-  for (const auto& [name, value] : r.joints_deg) {
-    names.push_back(name);
+  for (const auto& row : r.chain) {
+    if (row.joint) {
+      names.push_back(*row.joint);
+    }
   }
   return names;
 }

@@ -111,7 +111,8 @@ class Ros2Rig final : public TrialRig {
     }
     if (out.frame_stamp_s) {
       const std::uint64_t want = ++frames_;
-      awaitCount([&] { return camera_->stats().samples + frames_lost_; }, want, frames_lost_);
+      awaitCount([&] { return camera_->decodedFrames() + camera_->refused() + frames_lost_; }, want,
+                 frames_lost_);
     }
   }
 

@@ -1,6 +1,7 @@
 /// @file camera.cpp
 /// @brief Ros2Camera: CompressedImage (JPEG, PNG) or Image (rgb8, bgr8, mono8) in.
 
+#include <condition_variable>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <utility>
@@ -20,7 +21,7 @@ bool endsWith(const std::string& s, const std::string& tail) {
 }  // namespace
 
 namespace detail {
-/// The newest sample not yet decoded.
+/// The newest sample not yet decoded, and the newest decoded frame not yet taken.
 struct CameraState : StreamState {
   bool pending = false;  ///< all below guarded by mutex
   double stamp_s = 0.0;
@@ -29,6 +30,10 @@ struct CameraState : StreamState {
   std::uint32_t width = 0, height = 0, step = 0;
   std::uint64_t next_id = 1;
   int last_width = 0, last_height = 0;
+  std::optional<agent::CameraFrame> ready;
+  std::uint64_t decoded = 0;
+  bool stopping = false;
+  std::condition_variable wake;  ///< a sample is pending, or stopping
 };
 }  // namespace detail
 
@@ -45,14 +50,13 @@ CameraFormat parseCameraFormat(const std::string& word) {
   throw Ros2Error("camera format '" + word + "' is not auto, compressed or raw");
 }
 
-Ros2Camera::Ros2Camera(Ros2Participant& participant, const std::string& topic,
-                       CameraFormat format)
+Ros2Camera::Ros2Camera(Ros2Participant& participant, const std::string& topic, CameraFormat format)
     : state_(std::make_shared<detail::CameraState>()), format_(format) {
   namespace dds = eprosima::fastdds::dds;
   namespace sm = sensor_msgs::msg::dds_;
   if (format_ == CameraFormat::automatic) {
     format_ = endsWith(topic, "/compressed") || topic == "compressed" ? CameraFormat::compressed
-                                                                     : CameraFormat::raw;
+                                                                      : CameraFormat::raw;
   }
   auto state = std::static_pointer_cast<detail::CameraState>(state_);
   const std::string name = participant.topicName(topic);
@@ -75,6 +79,7 @@ Ros2Camera::Ros2Camera(Ros2Participant& participant, const std::string& topic,
           state->stamp_s = detail::seconds(m.header().stamp());
           state->data.swap(m.data());
           state->rate.arrived();
+          state->wake.notify_one();
         });
   } else {
     image_ = detail::Endpoint::reader(
@@ -105,31 +110,67 @@ Ros2Camera::Ros2Camera(Ros2Participant& participant, const std::string& topic,
           state->step = m.step();
           state->data.swap(m.data());
           state->rate.arrived();
+          state->wake.notify_one();
         });
+  }
+  decoder_ = std::thread([this] { decodeLoop(); });
+}
+
+Ros2Camera::~Ros2Camera() {
+  auto& st = static_cast<detail::CameraState&>(*state_);
+  {
+    std::lock_guard<std::mutex> lock(st.mutex);
+    st.stopping = true;
+  }
+  st.wake.notify_all();
+  if (decoder_.joinable()) {
+    decoder_.join();
   }
 }
 
-Ros2Camera::~Ros2Camera() = default;
-
 std::optional<agent::CameraFrame> Ros2Camera::takeFrame() {
   auto& st = static_cast<detail::CameraState&>(*state_);
+  std::lock_guard<std::mutex> lock(st.mutex);
+  std::optional<agent::CameraFrame> f;
+  f.swap(st.ready);
+  return f;
+}
+
+std::uint64_t Ros2Camera::decodedFrames() const {
+  const auto& st = static_cast<const detail::CameraState&>(*state_);
+  std::lock_guard<std::mutex> lock(st.mutex);
+  return st.decoded;
+}
+
+void Ros2Camera::decodeLoop() {
+  auto& st = static_cast<detail::CameraState&>(*state_);
   std::vector<std::uint8_t> data;
-  std::string encoding;
-  std::uint32_t width = 0, height = 0, step = 0;
-  double stamp_s = 0.0;
-  {
-    std::lock_guard<std::mutex> lock(st.mutex);
-    if (!st.pending) {
-      return std::nullopt;
+  for (;;) {
+    std::string encoding;
+    std::uint32_t width = 0, height = 0, step = 0;
+    double stamp_s = 0.0;
+    {
+      std::unique_lock<std::mutex> lock(st.mutex);
+      st.wake.wait(lock, [&st] { return st.pending || st.stopping; });
+      if (st.stopping) {
+        return;
+      }
+      st.pending = false;
+      data.swap(st.data);
+      encoding = st.encoding;
+      width = st.width;
+      height = st.height;
+      step = st.step;
+      stamp_s = st.stamp_s;
     }
-    st.pending = false;
-    data.swap(st.data);
-    encoding = st.encoding;
-    width = st.width;
-    height = st.height;
-    step = st.step;
-    stamp_s = st.stamp_s;
+    decode(data, encoding, width, height, step, stamp_s);
   }
+}
+
+void Ros2Camera::decode(std::vector<std::uint8_t>& data, const std::string& encoding,
+                        std::uint32_t width, std::uint32_t height, std::uint32_t step,
+                        double stamp_s) {
+  auto& st = static_cast<detail::CameraState&>(*state_);
   cv::Mat bgr;
   const std::string name = image_->topicName();
   if (format_ == CameraFormat::compressed) {
@@ -141,7 +182,7 @@ std::optional<agent::CameraFrame> Ros2Camera::takeFrame() {
     }
     if (bgr.empty() || bgr.type() != CV_8UC3) {
       st.refuse(name, "decode: a compressed image OpenCV cannot decode (JPEG, PNG expected)");
-      return std::nullopt;
+      return;
     }
   } else {
     const int type = encoding == "mono8" ? CV_8UC1 : CV_8UC3;
@@ -157,16 +198,15 @@ std::optional<agent::CameraFrame> Ros2Camera::takeFrame() {
   agent::CameraFrame f;
   f.stamp_s = stamp_s;
   f.bgr = bgr;
-  {
-    std::lock_guard<std::mutex> lock(st.mutex);
-    f.frame_id = st.next_id++;
-    st.last_width = bgr.cols;
-    st.last_height = bgr.rows;
-    if (st.data.capacity() == 0) {
-      st.data.swap(data);  // give the buffer back for the next sample
-    }
+  std::lock_guard<std::mutex> lock(st.mutex);
+  f.frame_id = st.next_id++;
+  st.last_width = bgr.cols;
+  st.last_height = bgr.rows;
+  st.ready = std::move(f);  // a frame not taken yet is replaced: the newest wins
+  ++st.decoded;
+  if (st.data.capacity() == 0) {
+    st.data.swap(data);  // give the buffer back for the next sample
   }
-  return f;
 }
 
 agent::StreamStats Ros2Camera::stats() const {

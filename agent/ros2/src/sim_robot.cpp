@@ -260,7 +260,6 @@ Ros2SimRobot::Ros2SimRobot(const Ros2SimRobotOptions& options) : impl_(std::make
   } catch (const std::invalid_argument& e) {
     throw Ros2Error(std::string("Ros2SimRobot: ") + e.what());
   }
-  d.stamp_origin_s = options.stamp_origin_s ? *options.stamp_origin_s : detail::systemNow();
   d.jpeg_params = {cv::IMWRITE_JPEG_QUALITY, options.jpeg_quality};
   d.frame_msg.format("bgr8; jpeg compressed bgr8");
   d.frame_msg.header().frame_id("camera_optical_frame");
@@ -291,6 +290,9 @@ Ros2SimRobot::Ros2SimRobot(const Ros2SimRobotOptions& options) : impl_(std::make
       [self](void* sample) {
         self->onJoints(*static_cast<std_msgs::msg::dds_::Float64MultiArray_*>(sample));
       });
+  // Simulated time 0 is now, when the physics starts (not before the participant was made:
+  // that took tens of milliseconds, and every stamp would have been as much in the past).
+  d.stamp_origin_s = options.stamp_origin_s ? *options.stamp_origin_s : detail::systemNow();
   if (!options.stepped) {
     d.physics_thread = std::thread([self] { self->physicsLoop(); });
     d.camera_thread = std::thread([self] { self->cameraLoop(); });

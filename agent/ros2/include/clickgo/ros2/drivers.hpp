@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "clickgo/agent/streams.hpp"
@@ -51,8 +52,8 @@ class Ros2Base final : public agent::BaseDriver {
 /// dropped, counted (refused()) and warned about once.
 class Ros2Lidar final : public agent::LidarSource {
  public:
-  Ros2Lidar(Ros2Participant& participant, const core::Pose2D& sensor_pose,
-            double sensor_z_m = 0.25, const std::string& topic = "scan");
+  Ros2Lidar(Ros2Participant& participant, const core::Pose2D& sensor_pose, double sensor_z_m = 0.25,
+            const std::string& topic = "scan");
   ~Ros2Lidar() override;
 
   std::optional<agent::LidarScan> takeScan() override;
@@ -74,25 +75,35 @@ enum class CameraFormat {
 CameraFormat parseCameraFormat(const std::string& word);
 
 /// @brief Camera frames (best effort) → agent::CameraFrame (BGR 8UC3; mono8 expanded).
-/// The DDS callback keeps only the newest undecoded sample; takeFrame() decodes it. Frame
-/// ids count up from 1 per decoded frame; stamp = header stamp. Undecodable images and
-/// unsupported encodings are refused (counted, warned about once per reason).
+/// The DDS callback keeps only the newest undecoded sample; a decoder thread of the camera
+/// decodes it (a 640x480 JPEG is 2-3 ms: not the control cycle's time, nor the DDS
+/// listener's) and keeps the newest decoded frame for takeFrame(). Frame ids count up from
+/// 1 per decoded frame; stamp = header stamp. Undecodable images and unsupported encodings
+/// are refused (counted, warned about once per reason).
 class Ros2Camera final : public agent::CameraSource {
  public:
   Ros2Camera(Ros2Participant& participant, const std::string& topic = "image_raw/compressed",
              CameraFormat format = CameraFormat::automatic);
   ~Ros2Camera() override;
 
+  /// The newest decoded frame not taken yet (never blocks).
   std::optional<agent::CameraFrame> takeFrame() override;
   agent::StreamStats stats() const override;
   std::uint64_t refused() const;
+  /// @brief Frames decoded so far (stats().samples counts the samples that arrived).
+  std::uint64_t decodedFrames() const;
   /// @brief compressed or raw, as resolved at construction.
   CameraFormat format() const;
 
  private:
+  void decodeLoop();
+  void decode(std::vector<std::uint8_t>& data, const std::string& encoding, std::uint32_t width,
+              std::uint32_t height, std::uint32_t step, double stamp_s);
+
   std::shared_ptr<detail::StreamState> state_;
   CameraFormat format_;
   std::unique_ptr<detail::Endpoint> image_;
+  std::thread decoder_;  ///< joined in the destructor, before image_ goes
 };
 
 /// @brief sensor_msgs/JointState in (best effort; radians → degrees, by name) and

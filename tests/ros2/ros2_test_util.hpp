@@ -3,6 +3,8 @@
 /// @brief A raw ROS 2-style peer (plain Fast DDS with the generated ROS 2 types), private
 /// domains and namespaces, and waiting with a deadline.
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -16,8 +18,6 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <functional>
 #include <map>
 #include <memory>
@@ -31,6 +31,12 @@
 namespace clickgo::ros2::test {
 
 namespace dds = eprosima::fastdds::dds;
+
+/// The robot and world the simulated ROS 2 robot of these tests serves.
+inline const std::string kRobotFile =
+    std::string(CLICKGO_SOURCE_DIR) + "/resources/robots/webot.yaml";
+inline const std::string kWorldFile =
+    std::string(CLICKGO_SOURCE_DIR) + "/resources/worlds/open_space.yaml";
 
 /// Domains 2..19 are these tests'; each test process also has a namespace of its own, so
 /// two runs on one domain never see each other's topics.

@@ -21,10 +21,6 @@ using namespace clickgo::ros2::test;
 
 namespace {
 
-const std::string kRobotFile = std::string(CLICKGO_SOURCE_DIR) + "/resources/robots/webot.yaml";
-const std::string kWorldFile =
-    std::string(CLICKGO_SOURCE_DIR) + "/resources/worlds/open_space.yaml";
-
 std::string outputFile(const std::string& tag) {
   return "/tmp/clickgo_ros2_robot_test_" + tag + "_" + std::to_string(::getpid()) + ".log";
 }

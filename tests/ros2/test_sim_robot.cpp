@@ -19,8 +19,8 @@ namespace {
 
 Ros2SimRobotOptions robotOptions(const Ros2Options& ros2) {
   Ros2SimRobotOptions o;
-  o.robot_file = std::string(CLICKGO_SOURCE_DIR) + "/resources/robots/webot.yaml";
-  o.world_file = std::string(CLICKGO_SOURCE_DIR) + "/resources/worlds/open_space.yaml";
+  o.robot_file = kRobotFile;
+  o.world_file = kWorldFile;
   o.ros2 = ros2;
   return o;
 }

@@ -21,10 +21,6 @@ using namespace clickgo::ros2::test;
 
 namespace {
 
-const std::string kRobotFile = std::string(CLICKGO_SOURCE_DIR) + "/resources/robots/webot.yaml";
-const std::string kWorldFile =
-    std::string(CLICKGO_SOURCE_DIR) + "/resources/worlds/open_space.yaml";
-
 Ros2SimRobotOptions steppedOptions(const Ros2Options& ros2) {
   Ros2SimRobotOptions o;
   o.robot_file = kRobotFile;

@@ -1,0 +1,98 @@
+#pragma once
+/// @file people_tracker.hpp
+/// @brief Moving obstacles (people) found in lidar scans, followed over time in the odometry
+/// frame with a velocity, and predicted ahead.
+///
+/// Each scan is cut into clusters (returns of consecutive beams closer than cluster_gap_m); a
+/// cluster of person size (a body or a pair of legs: at most max_width_m across) that stands
+/// in front of what is beside it (the neighbouring beams have no return or one at least
+/// depth_jump_m farther: a sparsely sampled piece of wall does not) is matched to the
+/// nearest track within gate_m of where that track should be now, or starts a new one. A track
+/// follows its cluster's centre with an alpha-beta filter. It counts as **moving** once it has
+/// been seen in confirm_scans scans, has a filtered speed above moving_speed_mps and has
+/// moved at least min_travel_m from where it was first seen: static things (a chair leg, the
+/// end of a wall whose visible part changes as the robot drives) do not travel that far, so
+/// they never become moving. Walls and large objects (wider clusters) are not tracked; they
+/// are static obstacles as before.
+///
+/// predictedPoints() turns each moving track into obstacle points: its disc (radius_m of the
+/// person, at least person_radius_m) at now and every horizon_step_s up to horizon_s ahead,
+/// at constant velocity. Given to the navigator and the safety supervisor as obstacles, they
+/// keep the robot out of where a person is about to be: it slows, stops short of a crossing
+/// line, and goes on once the person has passed.
+///
+/// Pure: no threads, no clock of its own (stamps come with the scans). Never throws on bad
+/// input (non-finite scans or poses are ignored).
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "clickgo/agent/robot_driver.hpp"
+#include "clickgo/core/types.hpp"
+
+namespace clickgo::tracking {
+
+struct TrackerConfig {
+  double cluster_gap_m = 0.15;     ///< consecutive returns closer than this: one cluster
+  int min_cluster_points = 2;      ///< fewer returns: noise
+  double max_width_m = 0.9;        ///< wider clusters are walls or furniture (not tracked)
+  double depth_jump_m = 0.3;       ///< a cluster's neighbouring beams are this much farther
+  double gate_m = 0.6;             ///< a cluster this far from a track's prediction is new
+  double alpha = 0.5;              ///< position gain of the alpha-beta filter
+  double beta = 0.2;               ///< velocity gain
+  double max_speed_mps = 2.5;      ///< faster estimates are clamped (people walk < 2 m/s)
+  int confirm_scans = 3;           ///< scans a track must be seen in before it can move
+  double moving_speed_mps = 0.15;  ///< filtered speed above this ...
+  double min_travel_m = 0.25;      ///< ... and this far from where it was first seen
+  double forget_s = 0.6;           ///< a track unseen for this long is dropped
+  double person_radius_m = 0.25;   ///< smallest disc a moving track is predicted as
+  double horizon_s = 1.5;          ///< how far ahead a moving track is predicted
+  double horizon_step_s = 0.1;     ///< spacing of the predicted discs
+  int disc_points = 12;            ///< points on each predicted disc's rim
+};
+
+struct Track {
+  std::uint32_t id = 0;
+  Eigen::Vector2d position_m{0.0, 0.0};  ///< odometry frame, at last_seen_s
+  Eigen::Vector2d velocity_mps{0.0, 0.0};
+  Eigen::Vector2d first_position_m{0.0, 0.0};
+  double radius_m = 0.0;  ///< half the cluster's extent
+  double first_seen_s = 0.0;
+  double last_seen_s = 0.0;
+  int hits = 0;  ///< scans it was seen in
+  bool moving = false;
+};
+
+class PeopleTracker {
+ public:
+  explicit PeopleTracker(TrackerConfig config = {});
+
+  /// @brief One scan, with the robot's pose (odometry frame) at the scan's stamp.
+  void update(const agent::LidarScan& scan, const core::Pose2D& robot_odom);
+  /// @brief Forgets every track (new trial, relocalised).
+  void reset();
+
+  const std::vector<Track>& tracks() const { return tracks_; }
+  /// @brief The tracks that are moving.
+  std::vector<Track> movingTracks() const;
+  /// @brief Obstacle points (robot base frame at robot_odom_now) of every moving track's
+  /// predicted discs from now_s to now_s + horizon_s; empty when nobody moves.
+  std::vector<Eigen::Vector2d> predictedPoints(const core::Pose2D& robot_odom_now,
+                                               double now_s) const;
+  const TrackerConfig& config() const { return config_; }
+
+ private:
+  struct Cluster {
+    Eigen::Vector2d centre_m;
+    double radius_m = 0.0;
+  };
+  std::vector<Cluster> clusters(const agent::LidarScan& scan, const core::Pose2D& robot_odom) const;
+
+  TrackerConfig config_;
+  std::vector<Track> tracks_;
+  std::uint32_t next_id_ = 1;
+  double last_stamp_s_ = -1.0;
+};
+
+}  // namespace clickgo::tracking

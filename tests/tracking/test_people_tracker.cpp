@@ -1,0 +1,213 @@
+// PeopleTracker on scans ray-cast from simple scenes: walls, a chair leg, people walking.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "clickgo/tracking/people_tracker.hpp"
+
+using namespace clickgo;
+using namespace clickgo::tracking;
+
+namespace {
+
+struct Circle {
+  Eigen::Vector2d centre;
+  double radius;
+};
+struct Segment {
+  Eigen::Vector2d a, b;
+};
+struct Scene {
+  std::vector<Circle> circles;
+  std::vector<Segment> walls;
+};
+
+double rayCircle(const Eigen::Vector2d& o, const Eigen::Vector2d& d, const Circle& c) {
+  const Eigen::Vector2d oc = o - c.centre;
+  const double b = oc.dot(d);
+  const double disc = b * b - (oc.squaredNorm() - c.radius * c.radius);
+  if (disc < 0.0)
+    return std::numeric_limits<double>::infinity();
+  const double t = -b - std::sqrt(disc);
+  return t > 0.0 ? t : std::numeric_limits<double>::infinity();
+}
+
+double raySegment(const Eigen::Vector2d& o, const Eigen::Vector2d& d, const Segment& s) {
+  const Eigen::Vector2d e = s.b - s.a;
+  const double den = d.x() * e.y() - d.y() * e.x();
+  if (std::abs(den) < 1e-12)
+    return std::numeric_limits<double>::infinity();
+  const Eigen::Vector2d w = s.a - o;
+  const double t = (w.x() * e.y() - w.y() * e.x()) / den;
+  const double u = (w.x() * d.y() - w.y() * d.x()) / den;
+  return (t > 0.0 && u >= 0.0 && u <= 1.0) ? t : std::numeric_limits<double>::infinity();
+}
+
+/// A 360-beam scan from the robot at `robot` (sensor at the base), with range noise.
+agent::LidarScan castScan(const Scene& scene, const core::Pose2D& robot, double stamp_s,
+                          std::mt19937& rng, double noise_m = 0.01) {
+  agent::LidarScan s;
+  s.stamp_s = stamp_s;
+  s.angle_increment_rad = 2.0 * M_PI / 360.0;
+  s.angle_min_rad = -M_PI;
+  s.range_max_m = 8.0;
+  std::normal_distribution<double> n(0.0, noise_m);
+  const Eigen::Vector2d o(robot.x_m, robot.y_m);
+  for (int i = 0; i < 360; ++i) {
+    const double a = robot.yaw_rad + s.angle_rad(static_cast<std::size_t>(i));
+    const Eigen::Vector2d d(std::cos(a), std::sin(a));
+    double t = std::numeric_limits<double>::infinity();
+    for (const auto& c : scene.circles)
+      t = std::min(t, rayCircle(o, d, c));
+    for (const auto& w : scene.walls)
+      t = std::min(t, raySegment(o, d, w));
+    s.ranges_m.push_back(std::isfinite(t) && t < s.range_max_m
+                             ? static_cast<float>(t + n(rng))
+                             : std::numeric_limits<float>::quiet_NaN());
+  }
+  return s;
+}
+
+Scene corridor() {
+  Scene s;
+  s.walls = {{{-2.0, -1.5}, {8.0, -1.5}}, {{-2.0, 1.5}, {8.0, 1.5}}};
+  return s;
+}
+
+}  // namespace
+
+TEST(PeopleTracker, APersonCrossingIsMovingWithItsVelocityAndPredictedAlongItsPath) {
+  PeopleTracker tracker;
+  std::mt19937 rng(1);
+  const core::Pose2D robot{0.0, 0.0, 0.0};
+  const Eigen::Vector2d start(2.0, -1.2), velocity(0.0, 0.8);
+  for (int k = 0; k <= 15; ++k) {
+    const double t = 0.1 * k;
+    Scene scene = corridor();
+    scene.circles.push_back({start + velocity * t, 0.22});
+    tracker.update(castScan(scene, robot, t, rng), robot);
+  }
+  const auto moving = tracker.movingTracks();
+  ASSERT_EQ(moving.size(), 1u) << "one person, the corridor walls are not tracked";
+  EXPECT_NEAR(moving[0].velocity_mps.x(), 0.0, 0.1);
+  EXPECT_NEAR(moving[0].velocity_mps.y(), 0.8, 0.1);
+  // Its discs cover where it will be in 1 s (y = 0.0 + ...) and none lies behind it.
+  const auto pts = tracker.predictedPoints(robot, 1.5);
+  ASSERT_FALSE(pts.empty());
+  const Eigen::Vector2d in_1s = start + velocity * 2.5;
+  double nearest = 1e9, min_y = 1e9;
+  for (const auto& p : pts) {
+    nearest = std::min(nearest, (p - in_1s).norm());
+    min_y = std::min(min_y, p.y());
+  }
+  EXPECT_LT(nearest, 0.35);
+  EXPECT_GT(min_y, start.y() + velocity.y() * 1.5 - 0.5);
+}
+
+TEST(PeopleTracker, StaticThingsNeverMoveWhileTheRobotDrivesPastThem) {
+  PeopleTracker tracker;
+  std::mt19937 rng(2);
+  Scene scene = corridor();
+  scene.circles = {{{2.0, 0.8}, 0.2}, {{3.5, -0.9}, 0.05}, {{5.0, 0.3}, 0.3}};  // chair, leg, bin
+  scene.walls.push_back({{4.0, 1.5}, {4.0, 0.9}});                              // a door jamb's end
+  for (int k = 0; k <= 80; ++k) {
+    const double t = 0.1 * k;
+    const core::Pose2D robot{0.4 * t, 0.05 * std::sin(t), 0.1 * std::sin(0.7 * t)};
+    tracker.update(castScan(scene, robot, t, rng), robot);
+    ASSERT_TRUE(tracker.movingTracks().empty()) << "at t = " << t;
+  }
+  EXPECT_FALSE(tracker.tracks().empty()) << "the small static things are tracked, not moving";
+}
+
+TEST(PeopleTracker, APersonWhoStopsIsNoLongerPredictedAhead) {
+  PeopleTracker tracker;
+  std::mt19937 rng(3);
+  const core::Pose2D robot{0.0, 0.0, 0.0};
+  Eigen::Vector2d p(2.0, -1.2);
+  for (int k = 0; k <= 40; ++k) {
+    const double t = 0.1 * k;
+    if (t < 1.5)
+      p.y() += 0.08;  // 0.8 m/s, then stands
+    Scene scene = corridor();
+    scene.circles.push_back({p, 0.22});
+    tracker.update(castScan(scene, robot, t, rng), robot);
+    if (k == 14) {
+      EXPECT_EQ(tracker.movingTracks().size(), 1u);
+    }
+  }
+  EXPECT_TRUE(tracker.movingTracks().empty());
+  EXPECT_TRUE(tracker.predictedPoints(robot, 4.0).empty());
+}
+
+TEST(PeopleTracker, TwoPeopleHeadOnKeepTheirOwnTracks) {
+  PeopleTracker tracker;
+  std::mt19937 rng(4);
+  const core::Pose2D robot{0.0, 0.0, 0.0};
+  for (int k = 0; k <= 12; ++k) {
+    const double t = 0.1 * k;
+    Scene scene = corridor();
+    scene.circles.push_back({{1.5 + 0.7 * t, 0.6}, 0.22});
+    scene.circles.push_back({{4.5 - 0.7 * t, -0.6}, 0.22});
+    tracker.update(castScan(scene, robot, t, rng), robot);
+  }
+  const auto moving = tracker.movingTracks();
+  ASSERT_EQ(moving.size(), 2u);
+  const Track& a = moving[0].position_m.y() > 0 ? moving[0] : moving[1];
+  const Track& b = moving[0].position_m.y() > 0 ? moving[1] : moving[0];
+  EXPECT_NEAR(a.velocity_mps.x(), 0.7, 0.15);
+  EXPECT_NEAR(b.velocity_mps.x(), -0.7, 0.15);
+}
+
+TEST(PeopleTracker, PredictionsAreInTheBaseFrameOfTheRobotNow) {
+  PeopleTracker tracker;
+  std::mt19937 rng(5);
+  for (int k = 0; k <= 15; ++k) {
+    const double t = 0.1 * k;
+    Scene scene = corridor();
+    scene.circles.push_back({{3.0, -1.0 + 0.6 * t}, 0.22});
+    tracker.update(castScan(scene, {0.0, 0.0, 0.0}, t, rng), {0.0, 0.0, 0.0});
+  }
+  ASSERT_EQ(tracker.movingTracks().size(), 1u);
+  const auto at_origin = tracker.predictedPoints({0.0, 0.0, 0.0}, 1.5);
+  const auto moved = tracker.predictedPoints({1.0, 0.0, M_PI / 2}, 1.5);
+  ASSERT_EQ(at_origin.size(), moved.size());
+  for (std::size_t i = 0; i < moved.size(); ++i) {
+    // Odometry point (x, y) seen from (1, 0, 90°): (y, -(x - 1)).
+    EXPECT_NEAR(moved[i].x(), at_origin[i].y(), 1e-9);
+    EXPECT_NEAR(moved[i].y(), -(at_origin[i].x() - 1.0), 1e-9);
+  }
+}
+
+TEST(PeopleTracker, BadInputIsIgnored) {
+  PeopleTracker tracker;
+  agent::LidarScan bad;
+  tracker.update(bad, {0.0, 0.0, 0.0});  // empty
+  bad.ranges_m.assign(360, 1.0f);
+  bad.angle_increment_rad = std::numeric_limits<double>::quiet_NaN();
+  tracker.update(bad, {0.0, 0.0, 0.0});
+  bad.angle_increment_rad = 0.0;
+  tracker.update(bad, {0.0, 0.0, 0.0});
+  bad.angle_increment_rad = 0.01;
+  bad.stamp_s = std::numeric_limits<double>::infinity();
+  tracker.update(bad, {0.0, 0.0, 0.0});
+  bad.stamp_s = 1.0;
+  tracker.update(bad, {std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0});
+  EXPECT_TRUE(tracker.tracks().empty());
+  EXPECT_TRUE(
+      tracker.predictedPoints({0.0, 0.0, 0.0}, std::numeric_limits<double>::quiet_NaN()).empty());
+  // Random ranges, repeated and backward stamps: bounded, no crash.
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<float> r(0.05f, 7.0f);
+  for (int k = 0; k < 200; ++k) {
+    agent::LidarScan s;
+    s.stamp_s = 0.1 * (k % 50);
+    s.angle_increment_rad = 2.0 * M_PI / 360.0;
+    s.angle_min_rad = -M_PI;
+    for (int i = 0; i < 360; ++i)
+      s.ranges_m.push_back(r(rng));
+    tracker.update(s, {0.0, 0.0, 0.0});
+    EXPECT_LE(tracker.tracks().size(), 360u);
+  }
+}

@@ -1,8 +1,9 @@
-# Hardware sources against stand-ins: an emulated RPLidar on a socat pseudo-terminal pair,
-# and video files the tests write with cv::VideoWriter.
+# Hardware sources against stand-ins: the RPLidar protocol on bytes, an emulated RPLidar on a
+# socat pseudo-terminal pair, and video files the tests write with cv::VideoWriter.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio)
 add_executable(test_hw
   rplidar_emulator.cpp
+  test_rplidar_protocol.cpp
   test_rplidar_source.cpp
   test_opencv_camera.cpp)
 target_include_directories(test_hw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

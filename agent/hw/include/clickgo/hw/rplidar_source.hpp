@@ -1,30 +1,34 @@
 #pragma once
 /// @file rplidar_source.hpp
-/// @brief A Slamtec RPLidar (A1/A2/A3 class, serial) as an agent::LidarSource, through MRPT's
-/// mrpt::hwdrivers::CRoboPeakLidar.
+/// @brief A Slamtec RPLidar (A1/A2/A3/S1 class, serial, standard scan) as an
+/// agent::LidarSource, speaking the RPLidar serial protocol itself (rplidar_protocol.hpp) on
+/// a POSIX termios port.
 ///
-/// A reader thread calls CRoboPeakLidar::doProcessSimple() in a loop (each call waits for one
-/// full revolution, up to the SDK's 2 s timeout) and converts every CObservation2DRangeScan
-/// into an agent::LidarScan: CCW, 0 = forward, in the sensor frame (MRPT's own frame of the
-/// scanner: the device's raw angle theta, clockwise from its 0 mark, is the direction
-/// pi - theta; this is also the ROS rplidar driver's frame). Invalid ranges become NaN.
-/// Stamps are system-clock seconds (MRPT's timestamp of the scan, taken when the driver
-/// started waiting for that revolution).
+/// start() opens the port, stops any scan still running, asks GET_INFO and GET_HEALTH,
+/// starts the motor (DTR low; SET_MOTOR_PWM too when the device has a motor control board)
+/// and SCAN, then a reader thread parses the node stream. Each revolution (start flag to
+/// start flag) becomes an agent::LidarScan: CCW, 0 = forward, in the sensor frame (the
+/// device's raw angle theta, clockwise from its 0 mark, looks along pi - theta: the ROS
+/// rplidar driver's frame), `bins` beams over the full circle from -pi, each beam the
+/// nearest return of the nodes in it, NaN for no return. Stamps are system-clock seconds,
+/// the middle of the revolution's arrival. A revolution that may have lost a sector wider
+/// than max_gap_deg (garbled bytes), or that is short of nodes against the last few (split
+/// by a start flag read from garbled bytes), is not delivered (counted incomplete): an
+/// unseen sector must not read as free. The first two revolutions after SCAN only make the
+/// reference.
 ///
-/// MRPT 2.5.8 binning (read in CRoboPeakLidar.cpp and measured against the emulator): the
-/// driver bins each node at index int(angle_z_q14 / 128), i.e. 0.703125 raw degrees per bin,
-/// not 1 degree, into 360 bins. So the 360 ranges cover raw angles 0..253.125 degrees only
-/// (sensor directions from -73.1 to +180 degrees; about a third of the bins stay empty) and
-/// the returns at raw 253..360 degrees (the sensor's right-hand side) are written past the
-/// end of MRPT's 360-entry buffer and lost. This class converts with the real bin width
-/// (kMrptRawDegPerBin) so the directions it reports are right; the lost sector reads as no
-/// return. See agent/hw/README.md.
+/// The reader survives everything: a second of silence restarts the scan (counted in
+/// empty_waits), garbled bytes are skipped (garbled_bytes), a port that goes away
+/// (unplugged) is counted in hardware_errors, named in lastError() and reopened every half
+/// second until the device answers again (reconnects).
 ///
-/// Threads: takeScan() and stats() are thread-safe and never block on the device. start()
-/// blocks during the handshake (a few seconds at most; longer on a silent device, as the SDK
-/// waits 2 s per query). The destructor stops the thread and the motor (up to ~3 s).
+/// Threads: takeScan(), stats(), counters(), deviceInfo() and lastError() are thread-safe and
+/// never block on the device. start() blocks during the handshake (about 2 s at most on a
+/// silent port). stop() and the destructor join the reader (within ~0.1 s) and stop the
+/// scan and the motor.
 
 #include <atomic>
+#include <cstdint>
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -33,26 +37,41 @@
 #include <thread>
 
 #include "clickgo/agent/streams.hpp"
+#include "clickgo/hw/rplidar_protocol.hpp"
 
 namespace clickgo::hw {
 
-/// Raw device degrees per MRPT output bin (MRPT 2.5.8: 128 q14 units = 90 * 128 / 16384).
-inline constexpr double kMrptRawDegPerBin = 90.0 * 128.0 / 16384.0;
-
 struct RplidarOptions {
   std::string port = "/dev/ttyUSB0";
-  int baud = 115200;           ///< 115200 (A1, A2M8); 256000 (A2M12, A3, S1)
-  core::Pose2D sensor_pose;    ///< the robot file's lidar.pose (sensor in the base frame)
+  int baud = 115200;         ///< 115200 (A1, A2M8); 256000 (A2M12, A3, S1); any rate works
+  core::Pose2D sensor_pose;  ///< the robot file's lidar.pose (sensor in the base frame)
   double sensor_z_m = 0.25;
-  double range_max_m = 6.0;    ///< the robot file's lidar range max; MRPT's 6.0 is ignored
+  double range_max_m = 6.0;   ///< the robot file's lidar range max
+  std::size_t bins = 360;     ///< beams per revolution (1 degree)
+  double max_gap_deg = 10.0;  ///< a revolution with a wider hole between nodes is dropped
+  std::uint16_t motor_pwm = rplidar::kDefaultMotorPwm;  ///< models with a motor board
+  double answer_timeout_s = 1.0;                        ///< the wait for each handshake answer
 };
 
 /// @brief What the reader saw besides scans (for logs and tests).
 struct RplidarCounters {
-  std::uint64_t scans = 0;            ///< scans converted
-  std::uint64_t hardware_errors = 0;  ///< doProcessSimple reported a hardware error (reconnects)
-  std::uint64_t empty_waits = 0;      ///< a wait ended without a scan (timeout, garbled stream)
+  std::uint64_t scans = 0;            ///< scans delivered
+  std::uint64_t hardware_errors = 0;  ///< the port failed (unplugged, hung up, read error)
+  std::uint64_t empty_waits = 0;      ///< a second without bytes while scanning (restarted)
   std::uint64_t dropped = 0;          ///< scans replaced before anyone took them
+  std::uint64_t nodes = 0;            ///< measurement nodes decoded
+  std::uint64_t garbled_bytes = 0;    ///< bytes skipped to find the nodes again
+  std::uint64_t resyncs = 0;          ///< times the node boundaries were lost
+  std::uint64_t incomplete = 0;       ///< revolutions not delivered (a hole, short of nodes)
+  std::uint64_t reconnects = 0;       ///< the port reopened and the scan restarted
+};
+
+/// @brief What the device said at the last handshake.
+struct RplidarDeviceInfo {
+  rplidar::DeviceInfo info;
+  rplidar::Health health;    ///< status 1 (warning) is accepted, 2 (error) refused
+  bool motor_board = false;  ///< GET_ACC_BOARD_FLAG: the motor runs on SET_MOTOR_PWM
+  int baud = 0;              ///< the rate the serial driver reports (0: it cannot say)
 };
 
 class RplidarSource : public agent::LidarSource {
@@ -64,29 +83,46 @@ class RplidarSource : public agent::LidarSource {
 
   /// @brief Opens the port, checks the device (info, health), starts the motor, the scan and
   /// the reader thread. Throws std::runtime_error naming the port when it cannot (no such
-  /// file, not a serial device, no RPLidar answering, health error). Once only.
+  /// file, not a serial device, no RPLidar answering, health error). Once (again after a
+  /// failure).
   void start();
-  /// @brief Stops the reader thread and the motor and closes the port (the destructor does it).
+  /// @brief Stops the reader thread, the scan and the motor and closes the port (the
+  /// destructor does it).
   void stop();
 
   std::optional<agent::LidarScan> takeScan() override;
   agent::StreamStats stats() const override;
   RplidarCounters counters() const;
+  std::optional<RplidarDeviceInfo> deviceInfo() const;
+  /// @brief The last problem on the port ("'/dev/ttyUSB0': the device hung up"), "" if none.
+  std::string lastError() const;
+  /// @brief True while the port is open and the device scanning.
+  bool connected() const { return connected_.load(); }
   const RplidarOptions& options() const { return options_; }
 
  private:
   struct Impl;
   void run();
+  void publish(const rplidar::Revolution& revolution);
+  void setError(const std::string& what);
 
   RplidarOptions options_;
   std::unique_ptr<Impl> impl_;
   std::thread thread_;
   std::atomic<bool> running_{false};
+  std::atomic<bool> connected_{false};
   mutable std::mutex mutex_;
   std::optional<agent::LidarScan> latest_;
   RplidarCounters counters_;
+  std::optional<RplidarDeviceInfo> device_;
+  std::string last_error_;
   std::deque<double> arrivals_;  ///< system-clock seconds of the recent scans (rate)
   std::optional<double> last_local_s_;
 };
+
+/// @brief A revolution as a LidarScan (pure; the reader uses it): options.bins beams from
+/// -pi (+ half a beam), CCW, ranges binned by rplidar::binRanges, stamped stamp_s.
+agent::LidarScan makeLidarScan(const rplidar::Revolution& revolution, const RplidarOptions& options,
+                               double stamp_s);
 
 }  // namespace clickgo::hw

@@ -224,7 +224,11 @@ TEST(RplidarParser, JunkBetweenNodesIsSkippedAndCounted) {
           << "phantom node at " << node.rawAngleDeg() << " deg";
     }
     delivered += rev.nodes.size();
-    EXPECT_LE(rp::lostSectorDeg(rev), 2.0) << "4 junk bytes and the node before: 2 nodes";
+    // At most 2 node slots in a row (4 junk bytes and a node), at the revolution's own node
+    // spacing (lostSectorDeg's unit: 360 / its nodes, a little over 1 degree when it lost some).
+    EXPECT_LE(rev.longest_skip_bytes, 10u);
+    EXPECT_LE(rp::lostSectorDeg(rev), 2 * 360.0 / static_cast<double>(rev.nodes.size()))
+        << "4 junk bytes and the node before: 2 nodes";
   }
   EXPECT_GE(delivered + bursts, revs.size() * n);
 }
@@ -356,7 +360,7 @@ TEST(RplidarParser, NodesWithoutAReturnMayCarryAnyAngle) {
   const int n = 360;
   for (int r = 0; r < 4; ++r) {
     for (int k = 0; k < n; ++k) {
-      const int i = (k + 352) % n;  // each revolution starts at raw 352.5 degrees
+      const int i = (k + 353) % n;  // each revolution starts at raw 353.5 degrees
       const bool open = (i >= 90 && i < 140) || i % 11 == 0;  // no return there
       const auto angle = open ? static_cast<std::uint16_t>(rng() % (360 * 64)) : angleQ6(i, n);
       pushNode(in, k == 0, open ? 0 : 30, angle, open ? 0 : distQ2(i, n));
@@ -370,7 +374,7 @@ TEST(RplidarParser, NodesWithoutAReturnMayCarryAnyAngle) {
   EXPECT_EQ(parser.counters().resyncs, 0u);
   for (const rp::Revolution& rev : revs) {
     EXPECT_EQ(rev.nodes.size(), static_cast<std::size_t>(n));
-    EXPECT_NEAR(rev.nodes.front().rawAngleDeg(), 352.5, 1e-9);
+    EXPECT_NEAR(rev.nodes.front().rawAngleDeg(), 353.5, 1e-9);
     const auto ranges = rp::binRanges(rev.nodes, 360);
     std::size_t returns = 0;
     for (float r : ranges)

@@ -174,86 +174,142 @@ bool NodeParser::Chain::fits(const Node& node) const {
     return false;
   if (node.distance_q2 == 0 || !anchor)
     return true;
-  const double step = std::remainder(node.rawAngleDeg() - anchor->rawAngleDeg(), 360.0);
-  return step >= -kMaxBackStepDeg && step <= kMaxStepDeg * (since_anchor + 1);
+  // The step forward (clockwise) from the anchor, in [-kMaxBackStepDeg, 360 - kMaxBackStepDeg).
+  double step = std::fmod(node.rawAngleDeg() - anchor->rawAngleDeg() + kMaxBackStepDeg, 360.0);
+  if (step < 0.0)
+    step += 360.0;
+  step -= kMaxBackStepDeg;
+  return step <= kMaxStepDeg * static_cast<double>(since_anchor + 1);
 }
 
 void NodeParser::Chain::add(const Node& node) {
   if (node.distance_q2 != 0) {
     anchor = node;
     since_anchor = 0;
-  } else if (since_anchor < kMaxNodesPerRevolution) {
-    ++since_anchor;
+  } else {
+    since_anchor = std::min(since_anchor + 1, kMaxNodesPerRevolution);
   }
-  if (node.start) {
-    since_start = 0;
-  } else if (since_start < kMaxNodesPerRevolution) {
-    ++since_start;
-  }
+  since_start = node.start ? 0 : std::min(since_start + 1, kMaxNodesPerRevolution);
 }
 
-NodeParser::Chain NodeParser::Chain::restart() const {
-  Chain c;
-  c.since_start = since_start;
+void NodeParser::Chain::skip(std::size_t nodes) {
+  since_anchor = std::min(since_anchor + nodes, kMaxNodesPerRevolution);
+  since_start = std::min(since_start + nodes, kMaxNodesPerRevolution);
+}
+
+bool NodeParser::runFits(std::size_t at, Chain chain, std::size_t nodes) const {
+  for (std::size_t k = 0; k < nodes; ++k) {
+    const auto node = decodeNode(pending_.data() + at + k * kNodeBytes);
+    if (!node || !chain.fits(*node))
+      return false;
+    chain.add(*node);
+  }
+  return true;
+}
+
+NodeParser::Chain NodeParser::chainAfterSkip() const {
+  Chain c = chain_;
+  c.skip(static_cast<std::size_t>((skip_run_ + kNodeBytes - 1) / kNodeBytes));
   return c;
 }
 
-std::size_t NodeParser::chainLength(std::size_t at, Chain chain, std::size_t max) const {
-  std::size_t n = 0;
-  while (n < max) {
-    const auto node = decodeNode(pending_.data() + at + n * kNodeBytes);
-    if (!node || !chain.fits(*node))
-      break;
-    chain.add(*node);
-    ++n;
-  }
-  return n;
+void NodeParser::drop(std::size_t bytes) {
+  offset_ += bytes;
+  counters_.garbled_bytes += bytes;
+  skip_run_ += bytes;
 }
 
 void NodeParser::process(double stamp_s) {
+  constexpr std::size_t kRunBytes = kLockNodes * kNodeBytes;
   while (true) {
     const std::size_t avail = pending_.size() - offset_;
-    if (in_step_) {
-      // A node is taken when it fits the nodes before it and the next node fits after it.
-      if (avail < 2 * kNodeBytes)
-        return;  // wait for the bytes that decide
-      if (chainLength(offset_, chain_, 2) == 2) {
-        const Node node = *decodeNode(pending_.data() + offset_);
-        chain_.add(node);
-        offset_ += kNodeBytes;
-        accept(node, stamp_s);
+    const std::uint8_t* at = pending_.data() + offset_;
+    switch (mode_) {
+      case Mode::in_step: {
+        if (avail < 2 * kNodeBytes)
+          return;  // wait for the bytes that decide
+        const Chain chain = chainAfterSkip();
+        const auto node = decodeNode(at);
+        if (node && chain.fits(*node)) {
+          Chain next = chain;
+          next.add(*node);
+          const auto after = decodeNode(at + kNodeBytes);
+          if (after && next.fits(*after)) {
+            chain_ = next;
+            offset_ += kNodeBytes;
+            accept(*node, stamp_s);
+            continue;
+          }
+          mode_ = Mode::held;
+        } else {
+          mode_ = Mode::search;
+        }
+        ++counters_.resyncs;
         continue;
       }
-      // Out of step: look again from this byte, without the nodes before.
-      in_step_ = false;
-      ++counters_.resyncs;
-      continue;
-    }
-    // Out of step: of the five ways to cut the next bytes into nodes, the one with the
-    // longest run of nodes that fit (at least kLockNodes) is the stream's. Only the longest:
-    // a cut two bytes off the nodes (angle high byte, distance, next flags) often fits for a
-    // few nodes, as distances change slowly.
-    if (avail < kNodeBytes - 1 + kNodeBytes * kPhaseNodes)
-      return;
-    std::size_t best_phase = 0, best_length = 0;
-    for (std::size_t phase = 0; phase < kNodeBytes; ++phase) {
-      const std::size_t length = chainLength(offset_ + phase, chain_.restart(), kPhaseNodes);
-      if (length > best_length) {
-        best_length = length;
-        best_phase = phase;
+      case Mode::held: {
+        // The node at offset_ fits but the bytes after it are no node that fits.
+        const Chain before = chainAfterSkip();
+        const Node held = *decodeNode(at);
+        bool found = false;
+        for (std::size_t s = 1; s < 2 * kNodeBytes && !found; ++s) {
+          if (s < kNodeBytes) {
+            // Two nodes that fit from inside the held node: it lost bytes (its distance
+            // holds the next node's first bytes), or the first of them is its tail and junk.
+            // Drop both; go on from the second.
+            if (avail < s + 2 * kNodeBytes)
+              return;  // wait: they could still be here
+            Chain c = before;
+            c.skip(1);
+            if (runFits(offset_ + s, c, 2)) {
+              drop(s + kNodeBytes);
+              found = true;
+            }
+          } else {
+            // A node that fits after the held node's end (junk after it): the held node is
+            // whole.
+            if (avail < s + kNodeBytes)
+              return;
+            Chain c = before;
+            c.add(held);
+            if (s > kNodeBytes)
+              c.skip(1);
+            if (runFits(offset_ + s, c, 1)) {
+              chain_ = before;
+              chain_.add(held);
+              offset_ += kNodeBytes;
+              accept(held, stamp_s);
+              drop(s - kNodeBytes);
+              found = true;
+            }
+          }
+        }
+        if (found) {
+          mode_ = Mode::in_step;
+        } else {
+          drop(1);  // no node near it: the held node goes too
+          mode_ = Mode::search;
+        }
+        continue;
+      }
+      case Mode::fresh:
+      case Mode::search: {
+        if (avail < kRunBytes)
+          return;
+        if (!runFits(offset_, chainAfterSkip(), kLockNodes)) {
+          drop(1);
+          mode_ = Mode::search;
+          continue;
+        }
+        // Back in step. Out of a search, without the run's first node: two real nodes vouch
+        // for any window that passes its checks right before them, such as one made of the
+        // tail of the node before a stray byte and the stray byte itself.
+        if (mode_ == Mode::search)
+          drop(kNodeBytes);
+        mode_ = Mode::in_step;
+        continue;
       }
     }
-    // Back in step from the second node of the run, not the first: two real nodes vouch for
-    // any window that passes its checks right before them, such as one made of the tail of
-    // the node before a stray byte and the stray byte itself.
-    const std::size_t skip = best_length >= kLockNodes ? best_phase + kNodeBytes : 1;
-    if (best_length >= kLockNodes) {
-      in_step_ = true;
-      chain_ = chain_.restart();
-    }
-    offset_ += skip;
-    counters_.garbled_bytes += skip;
-    skip_run_ += skip;
   }
 }
 
@@ -303,7 +359,7 @@ std::vector<Revolution> NodeParser::takeRevolutions() {
 void NodeParser::reset() {
   pending_.clear();
   offset_ = 0;
-  in_step_ = false;
+  mode_ = Mode::fresh;
   chain_ = Chain{};
   skip_run_ = 0;
   if (in_revolution_)

@@ -156,21 +156,31 @@ struct ParserCounters {
 /// @brief Bytes of the standard-scan stream in, revolutions out.
 ///
 /// The protocol has no checksum on nodes, only the S/!S and check bits, which a window that
-/// straddles two nodes passes often (the angle's high byte and the distance's low byte sit
-/// where the flags and the check bit are looked for). So a node is also checked against the
-/// stream: a node with a return must come at most kMaxBackStepDeg before, and at most
-/// kMaxStepDeg per node after, the previous node with a return (a node without a return,
-/// distance 0, may carry any angle: real devices send such angles; a straddling window
-/// never has a zero distance), and a start flag at least kMinNodesPerRevolution nodes after
-/// the previous one. In step, a node is taken when it fits and so does the next
-/// one. Otherwise the parser is out of step (a resync): it drops one byte (counted as
-/// garbled) at a time until three consecutive nodes fit, and is back in step from the second
-/// of them (the first is dropped too: two real nodes vouch for any window that passes its
-/// checks right before them, such as the tail of the node before a stray byte and the
-/// stray byte). So a stray or lost byte costs two or three nodes; noise makes no nodes, nor
-/// does a node that lost a byte pass with the next node's first byte in its distance. A
-/// revolution is handed out when the next start flag arrives. Bounded memory whatever the
-/// input.
+/// straddles two nodes passes often. So, beyond those bits, a node must fit the stream: a
+/// node with a return at most kMaxBackStepDeg before, and at most kMaxStepDeg per node (lost
+/// bytes count as nodes) after, the last node with a return (a node without a return,
+/// distance 0, may carry any angle: real devices send such angles), and a start flag at
+/// least kMinNodesPerRevolution nodes after the last one.
+///
+/// In step, a node is taken when it fits and the 5 bytes after it are a node that fits too
+/// (so the last node fed waits for the next). Otherwise the parser resyncs:
+///  - if the node itself fits, it is held and the next bytes decide. Two nodes in a row that
+///    fit, starting inside the held node (1 to 4 bytes after its start), mean the held node
+///    lost bytes (its distance would hold the next node's first bytes) or the first of the
+///    two is the held node's tail and junk: both are dropped, the parser goes on from the
+///    second. Else a node that fits after the held one, starting 0 to 4 bytes after its end
+///    (junk after a whole node), takes the held node; the bytes between are dropped. Else the
+///    held node is dropped too;
+///  - otherwise one byte at a time is dropped until kLockNodes nodes in a row fit; the first
+///    of them is dropped as well (it may be the tail of a node before a stray byte plus that
+///    byte), except at the start of a session (after reset()), where the stream starts on a
+///    node boundary.
+/// Bytes dropped count as lost node slots for the angle check. So stray bytes after a node
+/// cost no node, bytes lost or inserted inside a node two, and random bytes (no run of three
+/// nodes a few degrees apart) make next to no nodes and never a start flag soon after
+/// another. Every byte is either in a node taken or counted as garbled, but for at most
+/// kMaxLookaheadBytes waiting for more input. A revolution is handed out when the next start
+/// flag arrives. Bounded memory whatever the input.
 class NodeParser {
  public:
   static constexpr std::size_t kMaxNodesPerRevolution = 16384;
@@ -181,12 +191,10 @@ class NodeParser {
   /// straddling two nodes shows one every few nodes; a real revolution has hundreds: 2000
   /// samples/s at 15 Hz is 133).
   static constexpr std::size_t kMinNodesPerRevolution = 64;
-  /// Out of step: nodes looked at in each of the five ways to cut the bytes, and how many of
-  /// them must fit to be back in step.
-  static constexpr std::size_t kPhaseNodes = 8;
+  /// Nodes in a row that must fit to be back in step.
   static constexpr std::size_t kLockNodes = 3;
-  /// The most bytes that can wait for more input.
-  static constexpr std::size_t kMaxLookaheadBytes = kNodeBytes - 1 + kNodeBytes * kPhaseNodes - 1;
+  /// The most bytes that can wait for more input (a run of kLockNodes nodes, less one).
+  static constexpr std::size_t kMaxLookaheadBytes = kLockNodes * kNodeBytes - 1;
 
   /// @brief Parses bytes read at stamp_s (any clock; only copied into the revolutions).
   void feed(const std::uint8_t* data, std::size_t n, double stamp_s = 0.0);
@@ -196,31 +204,40 @@ class NodeParser {
   void reset();
   const ParserCounters& counters() const { return counters_; }
   /// In step with the node boundaries.
-  bool locked() const { return in_step_; }
+  bool locked() const { return mode_ == Mode::in_step; }
 
  private:
-  /// What a run of nodes says about the next: its last node with a return (angle) and how
-  /// long ago its last start flag was.
+  /// What the nodes taken say about the next: the last node with a return and how long ago
+  /// the last start flag was.
   struct Chain {
     std::optional<Node> anchor;
-    std::size_t since_anchor = 0;                      ///< nodes after it
+    std::size_t since_anchor = 0;                      ///< nodes (or lost node slots) after it
     std::size_t since_start = kMinNodesPerRevolution;  ///< nodes since the last start flag
     bool fits(const Node& node) const;
     void add(const Node& node);
-    /// No angle reference (after a resync), the start count kept.
-    Chain restart() const;
+    /// `nodes` node slots lost (skipped bytes).
+    void skip(std::size_t nodes);
+  };
+  enum class Mode {
+    fresh,    ///< session start: the stream starts on a node boundary
+    in_step,  ///< on the node boundaries
+    held,     ///< the node at offset_ fits; looking for the run after it
+    search,   ///< dropping bytes until a run of nodes that fit
   };
 
   void process(double stamp_s);
-  /// How many consecutive nodes from byte `at` fit after `chain` (at most max; the bytes
-  /// must be there).
-  std::size_t chainLength(std::size_t at, Chain chain, std::size_t max) const;
+  /// Whether `nodes` nodes in a row from byte `at` fit after `chain` (the bytes must be
+  /// there).
+  bool runFits(std::size_t at, Chain chain, std::size_t nodes) const;
+  /// chain_ with the bytes dropped since the last node taken as lost node slots.
+  Chain chainAfterSkip() const;
+  void drop(std::size_t bytes);
   void accept(const Node& node, double stamp_s);
 
   std::vector<std::uint8_t> pending_;
   std::size_t offset_ = 0;  ///< first unparsed byte of pending_
-  bool in_step_ = false;
-  Chain chain_;                 ///< of the nodes taken (while in step)
+  Mode mode_ = Mode::fresh;
+  Chain chain_;                 ///< of the nodes taken
   std::uint64_t skip_run_ = 0;  ///< bytes dropped since the last node taken
   bool in_revolution_ = false;
   Revolution current_;

@@ -3,6 +3,7 @@
 add_library(clickgo_sim STATIC
   src/world.cpp
   src/world_load.cpp
+  src/world_write.cpp
   src/noise.cpp
   src/scene.cpp
   src/physics.cpp

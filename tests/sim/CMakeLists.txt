@@ -5,7 +5,8 @@ add_executable(test_sim
   test_lidar.cpp
   test_camera.cpp
   test_drive.cpp
-  test_worlds.cpp)
+  test_worlds.cpp
+  test_contacts.cpp)
 target_include_directories(test_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_sim PRIVATE clickgo::sim GTest::gtest_main clickgo_warnings)
 target_compile_definitions(test_sim PRIVATE CLICKGO_RESOURCE_DIR="${CLICKGO_RESOURCE_DIR}")

@@ -213,7 +213,7 @@ TEST(Drive, MoversGoBackAndForthAndCanHitAStandingRobot) {
   EXPECT_TRUE(m.positionAt(12.0).isApprox(Eigen::Vector2d(0.0, 0.0)));  // home again
 }
 
-TEST(Drive, MoversWaitForTheRobotThenTurnBack) {
+TEST(Drive, MoversThatDoNotYieldWalkIntoTheRobotThenTurnBack) {
   World w = emptyWorld(5.0);
   Mover person;
   person.speed_mps = 0.8;
@@ -222,19 +222,23 @@ TEST(Drive, MoversWaitForTheRobotThenTurnBack) {
   Simulator sim(w, webot(), {});
   sim.step(3.0);
   EXPECT_TRUE(sim.moverPositions()[0].isApprox(Eigen::Vector2d(4.0 - 0.8 * 3.0, 0.0)));
-  sim.step(2.0);  // it reaches the robot at about 4.35 s and waits
   EXPECT_FALSE(sim.collided());
+  sim.step(2.0);  // it reaches the robot at about 4.4 s: a contact, the robot at rest
+  ASSERT_TRUE(sim.collided());
+  ASSERT_TRUE(sim.firstContact(ContactKind::robot_still));
+  EXPECT_FALSE(sim.firstContact(ContactKind::robot_moving));
+  EXPECT_EQ(sim.firstCollision()->what, "mover 0");
   const double front = webot().footprint_m[0].x();
   const double waiting_x = sim.moverPositions()[0].x();
-  EXPECT_NEAR(waiting_x, front + person.radius_m + 0.05, 0.01);
+  EXPECT_NEAR(waiting_x, front + person.radius_m, 0.01);  // touching, not through it
+  EXPECT_GE(waiting_x, front + person.radius_m);
   sim.takeScan();
   sim.step(0.1);
   EXPECT_NEAR(beamAt(*sim.takeScan(), 0.0), waiting_x - 0.25 - webot().lidar.x_m, 1e-3);
-  sim.step(0.9);  // waited 1.75 s: still there
+  sim.step(0.9);  // blocked by the robot's body 1.6 s: still there
   EXPECT_EQ(sim.moverPositions()[0].x(), waiting_x);
   sim.step(1.0);  // gave up at 2 s and walks back
   EXPECT_GT(sim.moverPositions()[0].x(), waiting_x + 0.4);
-  EXPECT_FALSE(sim.collided());
 }
 
 TEST(Drive, TheRobotCanHitAMover) {

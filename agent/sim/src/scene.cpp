@@ -160,6 +160,14 @@ bool circleTouchesPolygon(const Eigen::Vector2d& c, double r, const core::Polygo
   return false;
 }
 
+double circlePolygonGap(const Eigen::Vector2d& c, double r, const core::Polygon2D& poly) {
+  double d = kInf;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    d = std::min(d, pointSegmentDistance(c, poly[i], poly[(i + 1) % poly.size()]));
+  }
+  return core::pointInPolygon(poly, c) ? -d - r : d - r;
+}
+
 double castRay(const Scene& scene, const Eigen::Vector2d& o, const Eigen::Vector2d& d,
                double min_height_m) {
   const auto& b = scene.bounds_m;

@@ -41,6 +41,10 @@ void placeMovers(const std::vector<Eigen::Vector2d>& mover_positions_m, Scene& s
 /// @brief True when a circle touches the polygon (edges or inside).
 bool circleTouchesPolygon(const Eigen::Vector2d& c, double r, const core::Polygon2D& poly);
 
+/// @brief Distance from the circle to the polygon's boundary (negative when the centre is
+/// inside the polygon or the circle overlaps an edge).
+double circlePolygonGap(const Eigen::Vector2d& c, double r, const core::Polygon2D& poly);
+
 /// @brief Distance along a unit 2-D ray from `origin` to the first solid at least
 /// `min_height_m` tall or to the bounds (outside is solid); 0 when origin is outside.
 double castRay(const Scene& scene, const Eigen::Vector2d& origin, const Eigen::Vector2d& dir,

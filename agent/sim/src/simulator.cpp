@@ -70,6 +70,8 @@ struct Simulator::Impl {
   std::vector<Eigen::Vector2d> mover_pos_m;  ///< current position of each mover
   std::vector<double> mover_dir;             ///< +1 walking on, -1 walking back
   std::vector<double> mover_waited_s;        ///< how long each mover has been waiting
+  std::vector<double> mover_pause_s;         ///< pause left at an end of the path
+  std::vector<bool> mover_touching;          ///< in contact with the robot (one contact)
   core::Pose2D true_pose;
   core::Pose2D odom_pose;  ///< odometry frame = the start pose (starts at 0, 0, 0)
   double v_mps = 0.0, w_radps = 0.0;
@@ -77,6 +79,8 @@ struct Simulator::Impl {
   double odom_v_mps = 0.0, odom_w_radps = 0.0;
   bool collided = false;
   std::optional<CollisionEvent> first_collision;
+  std::optional<CollisionEvent> first_moving;  ///< first robot_moving contact
+  std::optional<CollisionEvent> first_still;   ///< first robot_still contact
   double path_m = 0.0;
   core::JointValues joints_deg;   ///< commanded = what the agent believes
   std::uint64_t scan_index = 0;   ///< scan k is due at k / lidar_rate_hz
@@ -132,7 +136,90 @@ struct Simulator::Impl {
     pending_frame = f;
   }
 
-  /// Movers walk on unless their next step would touch the robot.
+  /// How much of its speed a yielding mover keeps with the robot where it is (1: clear).
+  double yieldFactor(std::size_t i, const core::Polygon2D& robot) const {
+    const Mover& m = world.movers[i];
+    const Eigen::Vector2d pos = mover_pos_m[i];
+    Eigen::Vector2d dir = m.positionAtDistance(mover_walked_m[i] + mover_dir[i] * 0.05) - pos;
+    if (dir.norm() < 1e-9) {
+      return 1.0;
+    }
+    dir.normalize();
+    if ((Eigen::Vector2d(true_pose.x_m, true_pose.y_m) - pos).dot(dir) <= 0.0) {
+      return 1.0;  // the robot is beside or behind: walk on
+    }
+    // Probe circles of radius + kYieldLateral_m pushed ahead: the first that touches the
+    // robot at a puts the robot about a + kYieldLateral_m ahead of the person's edge.
+    constexpr double kProbeStep_m = 0.05;
+    for (double a = 0.0; a + kYieldLateral_m <= kYieldSlow_m + 1e-9; a += kProbeStep_m) {
+      if (detail::circleTouchesPolygon(pos + a * dir, m.radius_m + kYieldLateral_m, robot)) {
+        const double f = (a + kYieldLateral_m - kYieldStop_m) / (kYieldSlow_m - kYieldStop_m);
+        return std::sqrt(std::clamp(f, 0.0, 1.0));  // constant deceleration to the stop
+      }
+    }
+    return 1.0;
+  }
+
+  /// Records a contact (the first of each kind is kept); any contact latches collided.
+  void recordContact(const CollisionEvent& e) {
+    auto& slot = e.kind == ContactKind::robot_moving ? first_moving : first_still;
+    if (!slot) {
+      slot = e;
+    }
+    if (!first_collision) {
+      first_collision = e;
+    }
+    collided = true;
+  }
+
+  /// A mover that does not yield steps into the robot: who made the contact?
+  void moverContact(std::size_t i, const Eigen::Vector2d& at, const core::Polygon2D& robot,
+                    double t_s) {
+    constexpr double kLook_s = 0.05;
+    const core::Polygon2D ahead =
+        placed(configured.footprint_m, detail::integrateArc(true_pose, v_mps, w_radps, kLook_s));
+    const double r = world.movers[i].radius_m;
+    CollisionEvent e;
+    e.t_s = t_s;
+    e.pose = true_pose;
+    e.v_mps = v_mps;
+    e.w_radps = w_radps;
+    e.what = "mover " + std::to_string(i);
+    e.approach_mps =
+        (detail::circlePolygonGap(at, r, robot) - detail::circlePolygonGap(at, r, ahead)) / kLook_s;
+    e.kind = std::abs(v_mps) > kStillSpeed_mps || e.approach_mps > kApproachSpeed_mps
+                 ? ContactKind::robot_moving
+                 : ContactKind::robot_still;
+    recordContact(e);
+  }
+
+  /// Next walked distance of mover i over a step, stopped at an end of its path when it
+  /// pauses there (sets *at_end).
+  double nextDistance(std::size_t i, double step_m, bool* at_end) const {
+    const Mover& m = world.movers[i];
+    const double s = mover_walked_m[i];
+    double next = s + mover_dir[i] * step_m;
+    *at_end = false;
+    const double length = m.length_m();
+    if (m.pause_s > 0.0 && length > 0.0) {
+      if (mover_dir[i] > 0.0) {
+        const double end = (std::floor(s / length + 1e-9) + 1.0) * length;
+        if (next >= end) {
+          next = end;
+          *at_end = true;
+        }
+      } else {
+        const double end = (std::ceil(s / length - 1e-9) - 1.0) * length;
+        if (next <= end) {
+          next = end;
+          *at_end = true;
+        }
+      }
+    }
+    return next;
+  }
+
+  /// Movers walk on (yielding ones slow for the robot) until their next step would touch it.
   void walkMovers(double h) {
     if (world.movers.empty()) {
       return;
@@ -140,11 +227,29 @@ struct Simulator::Impl {
     const core::Polygon2D robot = placed(configured.footprint_m, true_pose);
     for (std::size_t i = 0; i < world.movers.size(); ++i) {
       const Mover& m = world.movers[i];
-      const double next_s = mover_walked_m[i] + mover_dir[i] * m.speed_mps * h;
+      if (mover_pause_s[i] > 0.0) {
+        mover_pause_s[i] -= h;
+        continue;
+      }
+      const double factor = m.yields ? yieldFactor(i, robot) : 1.0;
+      bool at_end = false;
+      const double next_s = nextDistance(i, factor * m.speed_mps * h, &at_end);
       const Eigen::Vector2d next = m.positionAtDistance(next_s);
-      if (!detail::circleTouchesPolygon(next, m.radius_m + kMoverClearance_m, robot)) {
+      const double clearance = m.yields ? kMoverClearance_m : 0.0;
+      const bool blocked = detail::circleTouchesPolygon(next, m.radius_m + clearance, robot);
+      if (blocked && !m.yields && !mover_touching[i]) {
+        moverContact(i, next, robot, clock.now_s() + h);  // a new contact
+      }
+      mover_touching[i] = blocked && !m.yields;
+      if (!blocked) {
         mover_walked_m[i] = next_s;
         mover_pos_m[i] = next;
+        if (at_end) {
+          mover_pause_s[i] = m.pause_s;
+        }
+      }
+      const bool waiting = blocked || (factor <= 0.0 && m.speed_mps > 0.0);
+      if (!waiting) {
         mover_waited_s[i] = 0.0;
       } else if ((mover_waited_s[i] += h) >= kMoverPatience_s) {
         mover_dir[i] = -mover_dir[i];  // gives up and turns back
@@ -164,19 +269,20 @@ struct Simulator::Impl {
     if (v_mps != 0.0 || w_radps != 0.0 || !world.movers.empty()) {
       const int contact = detail::firstContact(scene, placed(configured.footprint_m, next));
       if (contact != detail::kNoContact) {
-        if (!collided) {
-          CollisionEvent e;
-          e.t_s = clock.now_s() + h;
-          e.pose = true_pose;
-          e.v_mps = v_mps;
-          e.w_radps = w_radps;
-          const auto n_static = static_cast<int>(statics.size());
-          e.what = contact == detail::kContactBounds ? "bounds"
-                   : contact < n_static              ? "obstacle " + std::to_string(contact)
-                                        : "mover " + std::to_string(contact - n_static);
-          first_collision = e;
+        CollisionEvent e;  // the robot's own step: it moved into it
+        e.t_s = clock.now_s() + h;
+        e.pose = true_pose;
+        e.v_mps = v_mps;
+        e.w_radps = w_radps;
+        e.kind = ContactKind::robot_moving;
+        const auto n_static = static_cast<int>(statics.size());
+        e.what = contact == detail::kContactBounds ? "bounds"
+                 : contact < n_static              ? "obstacle " + std::to_string(contact)
+                                                   : "mover " + std::to_string(contact - n_static);
+        if (contact >= n_static) {
+          mover_touching[static_cast<std::size_t>(contact - n_static)] = true;  // one contact
         }
-        collided = true;  // latches; the robot stops where it was
+        recordContact(e);  // latches; the robot stops where it was
         v_mps = 0.0;
         w_radps = 0.0;
         odom_v_mps = 0.0;
@@ -232,6 +338,8 @@ Simulator::Simulator(World world, core::RobotConfig configured, SimOptions optio
   s.mover_walked_m.assign(s.world.movers.size(), 0.0);
   s.mover_dir.assign(s.world.movers.size(), 1.0);
   s.mover_waited_s.assign(s.world.movers.size(), 0.0);
+  s.mover_pause_s.assign(s.world.movers.size(), 0.0);
+  s.mover_touching.assign(s.world.movers.size(), false);
   for (const Mover& m : s.world.movers) {
     s.mover_pos_m.push_back(m.positionAtDistance(0.0));
   }
@@ -374,6 +482,15 @@ bool Simulator::collided() const {
 std::optional<CollisionEvent> Simulator::firstCollision() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   return impl_->first_collision;
+}
+
+std::optional<CollisionEvent> Simulator::firstContact(ContactKind kind) const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return kind == ContactKind::robot_moving ? impl_->first_moving : impl_->first_still;
+}
+
+const char* contactKindName(ContactKind kind) {
+  return kind == ContactKind::robot_moving ? "robot_moving" : "robot_still";
 }
 
 double Simulator::pathLength_m() const {

@@ -42,6 +42,14 @@ core::Polygon2D Obstacle::polygon() const {
   return poly;
 }
 
+double Mover::length_m() const {
+  double length = 0.0;
+  for (std::size_t i = 1; i < path_m.size(); ++i) {
+    length += (path_m[i] - path_m[i - 1]).norm();
+  }
+  return length;
+}
+
 Eigen::Vector2d Mover::positionAt(double t_s) const {
   if (!std::isfinite(t_s) || t_s <= 0.0 || speed_mps <= 0.0) {
     return positionAtDistance(0.0);

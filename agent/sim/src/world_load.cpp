@@ -186,13 +186,28 @@ Obstacle readObstacle(const Reader& r) {
 }
 
 Mover readMover(const Reader& r) {
-  r.onlyKeys({"radius_m", "height_m", "speed_mps", "path_m"});
+  r.onlyKeys({"radius_m", "height_m", "speed_mps", "path_m", "yields", "pause_s"});
   Mover m;
   m.radius_m = r.positive("radius_m", 0.25);
   m.height_m = r.positive("height_m", 1.7);
   m.speed_mps = r.number("speed_mps");
   if (m.speed_mps < 0.0) {
     r.fail("speed_mps", "must be >= 0");
+  }
+  if (r.has("yields")) {
+    const YAML::Node y = r.child("yields");
+    const std::string v = y.IsScalar() ? y.Scalar() : std::string();
+    if (v == "true") {
+      m.yields = true;
+    } else if (v == "false") {
+      m.yields = false;
+    } else {
+      r.fail("yields", "must be true or false (true: the person slows and stops for the robot)");
+    }
+  }
+  m.pause_s = r.number("pause_s", 0.0);
+  if (m.pause_s < 0.0) {
+    r.fail("pause_s", "must be >= 0");
   }
   const YAML::Node path = r.child("path_m");
   if (!path) {
@@ -248,8 +263,9 @@ core::Pose2D readPose(const Reader& root, const std::string& name, const World& 
 
 }  // namespace
 
-World loadWorld(const std::string& path) {
-  const YAML::Node doc = core::loadYamlFile(path);  // unreadable, syntax (line, column), empty
+namespace {
+
+World parseWorld(const YAML::Node& doc, const std::string& path) {
   if (!doc.IsMap()) {
     throw ConfigError(path, "", "the world file must be a YAML map");
   }
@@ -289,4 +305,25 @@ World loadWorld(const std::string& path) {
   return w;
 }
 
+}  // namespace
+
+World loadWorld(const std::string& path) {
+  // unreadable, syntax (line, column), empty: core's messages
+  return parseWorld(core::loadYamlFile(path), path);
+}
+
+World loadWorldText(const std::string& yaml_text, const std::string& source) {
+  YAML::Node doc;
+  try {
+    doc = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(source, "",
+                      "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ", column " +
+                          std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+  if (!doc || doc.IsNull()) {
+    throw ConfigError(source, "", "the world is empty");
+  }
+  return parseWorld(doc, source);
+}
 }  // namespace clickgo::sim

@@ -18,9 +18,16 @@
 /// - Collision: the footprint against obstacles of any height, movers and the bounds is
 ///   checked every sub-step; a sub-step that would collide is not taken (the robot stops
 ///   where it was) and collided() latches. Moving away afterwards is allowed.
-/// - Movers walk back and forth along their paths but wait while their next step would
-///   come within 5 cm of the robot (people do not walk into a robot); after waiting 2 s
-///   they turn back.
+/// - Contacts are told apart (ContactKind): the robot's own sub-step into something is
+///   robot_moving; a mover stepping into the robot is robot_moving when the robot's true
+///   speed is above kStillSpeed_mps or it closes the gap to the mover faster than
+///   kApproachSpeed_mps, and robot_still otherwise (a person walked into a robot at rest).
+/// - Movers walk back and forth along their paths (standing pause_s at each end). One that
+///   does not yield walks on until it touches the robot (a robot_still contact if the robot
+///   is at rest) and stops there; one that yields slows down when the robot is within
+///   kYieldSlow_m ahead of it in its walking direction (a corridor its width plus
+///   kYieldLateral_m each side), stops kYieldStop_m short of it, never comes within 5 cm of
+///   it, and walks on when the way is clear. Either kind turns back after waiting 2 s.
 /// - All methods are thread-safe; step() is meant to be called from one thread.
 
 #include <cstdint>
@@ -67,12 +74,31 @@ struct SimOptions {
   bool render_camera = true;  ///< false: frames still come (ids, stamps, joints), bgr empty
 };
 
-/// @brief The first collision of a run (ground truth, for reports).
+/// Above this true speed the robot counts as moving at a contact.
+constexpr double kStillSpeed_mps = 0.05;
+/// Closing the gap to a mover faster than this counts as moving toward it.
+constexpr double kApproachSpeed_mps = 0.01;
+/// A yielding mover slows when the robot is this close ahead of it...
+constexpr double kYieldSlow_m = 1.5;
+/// ... and stops this far short of it.
+constexpr double kYieldStop_m = 0.4;
+/// Half-width of the corridor ahead of a yielding mover beyond its radius.
+constexpr double kYieldLateral_m = 0.2;
+
+/// @brief Who made a contact: the robot moving into something, or a mover walking into a
+/// robot standing still.
+enum class ContactKind { robot_moving, robot_still };
+/// "robot_moving" / "robot_still".
+const char* contactKindName(ContactKind kind);
+
+/// @brief A contact (ground truth, for reports).
 struct CollisionEvent {
   double t_s = 0.0;                   ///< sim time
   core::Pose2D pose;                  ///< true pose where the robot stopped
   double v_mps = 0.0, w_radps = 0.0;  ///< true speeds it hit with
   std::string what;                   ///< "bounds", "obstacle <i>" (world order) or "mover <i>"
+  ContactKind kind = ContactKind::robot_moving;
+  double approach_mps = 0.0;  ///< how fast the robot closed the gap (mover contacts)
 };
 
 /// @brief The simulated robot in its world; a RobotDriver driven by step().
@@ -109,6 +135,8 @@ class Simulator final : public agent::RobotDriver, public agent::SimulationContr
   bool collided() const override;
   /// @brief The first collision, if any (what, when, where, how fast).
   std::optional<CollisionEvent> firstCollision() const;
+  /// @brief The first contact of that kind, if any.
+  std::optional<CollisionEvent> firstContact(ContactKind kind) const;
   /// @brief True distance driven (sum of |ds|), metres.
   double pathLength_m() const;
   /// @brief Where each mover is now (world order).

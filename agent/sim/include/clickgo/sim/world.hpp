@@ -9,7 +9,9 @@
 ///   (> 0), `yaw_deg` (0); wall: `from_m`, `to_m` (distinct), `thickness_m` (0.1, > 0);
 ///   cylinder: `center_m`, `radius_m` (> 0); all: `height_m` (> 0, required).
 /// - `movers` (default none): `path_m` (>= 2 points), `speed_mps` (>= 0, required),
-///   `radius_m` (0.25, > 0), `height_m` (1.7, > 0).
+///   `radius_m` (0.25, > 0), `height_m` (1.7, > 0), `yields` (false, true | false: slows and
+///   stops for a robot close ahead of it instead of walking on whatever happens),
+///   `pause_s` (0, >= 0: stands this long at each end of its path).
 /// - `floor_marks` (default none): `center_m`, `size_m` ([1.0, 0.6], > 0), `yaw_deg` (0),
 ///   `color_rgb` ([220, 30, 30], integers 0..255).
 /// - `start` (required): `x_m`, `y_m`, `yaw_deg` (0); inside the bounds.
@@ -41,15 +43,21 @@ struct Obstacle {
 };
 
 /// @brief A moving cylinder (a person) going back and forth along its path at speed_mps.
-/// In the simulator a mover waits while its next step would touch the robot (people do not
-/// walk into a robot) and turns back after 2 s of waiting, so its position depends on the
-/// run, not only on the time.
+/// Two kinds (see simulator.hpp): `yields` false walks on whatever happens (the worst case:
+/// it walks into a robot standing in its way), true slows and stops for a robot close ahead
+/// of it and goes on when the way is clear. Either is blocked by the robot's body and turns
+/// back after 2 s of waiting, so its position depends on the run, not only on the time.
 struct Mover {
   double radius_m = 0.25;
   double height_m = 1.7;
   double speed_mps = 0.8;
+  bool yields = false;                  ///< slows / stops for a robot ahead of it
+  double pause_s = 0.0;                 ///< stands this long at each end of the path
   std::vector<Eigen::Vector2d> path_m;  ///< back and forth along it
-  /// Position at time t_s walking freely (t = 0 at path_m[0]; reverses at each end).
+  /// Length of the path (sum of its segments).
+  double length_m() const;
+  /// Position at time t_s walking freely without pauses (t = 0 at path_m[0]; reverses at
+  /// each end).
   Eigen::Vector2d positionAt(double t_s) const;
   /// Position after walking distance_m along the back-and-forth path.
   Eigen::Vector2d positionAtDistance(double distance_m) const;
@@ -82,5 +90,11 @@ struct World {
 
 /// Reads a world file; throws core::ConfigError naming the file and key.
 World loadWorld(const std::string& path);
+/// Reads a world from YAML text with the same keys and checks as loadWorld; `source` names it
+/// in messages and becomes World::file (and the default name's stem).
+World loadWorldText(const std::string& yaml_text, const std::string& source);
+/// Writes a world as a world file (every key explicit) that loadWorld reads back to the same
+/// world; `header` lines, if any, go first as `#` comments.
+std::string worldToYaml(const World& world, const std::vector<std::string>& header = {});
 
 }  // namespace clickgo::sim

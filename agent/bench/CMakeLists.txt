@@ -1,5 +1,6 @@
 # clickgo-bench (SPEC §2): trial runner library (tests link it) and a thin main.
-add_library(clickgo_bench_lib STATIC src/runner.cpp src/paper.cpp)
+add_library(clickgo_bench_lib STATIC src/runner.cpp src/paper.cpp src/suite.cpp
+  src/suite_worlds.cpp)
 target_include_directories(clickgo_bench_lib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(clickgo_bench_lib

@@ -241,6 +241,21 @@ TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
   r.dyaw_rad = core::wrapAngle(truth.yaw_rad - world.goal.yaw_rad);
   r.path_m = simulator.pathLength_m();
   r.collided = simulator.collided();
+  for (const sim::ContactKind kind :
+       {sim::ContactKind::robot_moving, sim::ContactKind::robot_still}) {
+    if (const auto c = simulator.firstContact(kind))
+      r.contacts.push_back(*c);
+  }
+  std::sort(
+      r.contacts.begin(), r.contacts.end(),
+      [](const sim::CollisionEvent& a, const sim::CollisionEvent& b) { return a.t_s < b.t_s; });
+  for (const auto& c : r.contacts) {
+    (c.kind == sim::ContactKind::robot_moving ? r.contact_robot_moving : r.contact_robot_still) =
+        true;
+  }
+  r.t_min_s =
+      minTime(std::hypot(world.goal.x_m - world.start.x_m, world.goal.y_m - world.start.y_m),
+              robot.max_speed_mps, robot.max_accel_mps2);
   r.samples_lost = rig->samplesLost();
   bool inside = r.posError() <= 0.10;
   if (const sim::FloorMark* m = goalMark(world)) {
@@ -249,10 +264,57 @@ TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
   r.success = r.final_state == "arrived" && !r.collided && inside;
   if (r.success) {
     r.reason.clear();
+  } else if (!r.contacts.empty()) {
+    // A contact fails the trial whatever the navigator said; say which kind, then the rest.
+    std::string why;
+    for (const auto& c : r.contacts)
+      why += (why.empty() ? "" : "; ") + contactReason(c);
+    r.reason = r.reason.empty() ? why : why + "; " + r.reason;
   } else if (r.reason.empty()) {
     r.reason = r.collided ? "collision" : "stopped outside the target area";
   }
   return r;
+}
+
+std::string contactReason(const sim::CollisionEvent& c) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(2);
+  if (c.kind == sim::ContactKind::robot_moving) {
+    os << "contact: the robot moved into " << c.what << " at " << std::abs(c.v_mps) << " m/s";
+  } else {
+    os << "contact: " << c.what << " walked into the robot at rest";
+  }
+  os << " (t " << c.t_s << " s)";
+  return os.str();
+}
+
+nlohmann::json trialJson(const TrialResult& t) {
+  nlohmann::json contacts = nlohmann::json::array();
+  for (const auto& c : t.contacts) {
+    contacts.push_back({{"kind", sim::contactKindName(c.kind)},
+                        {"what", c.what},
+                        {"t_s", c.t_s},
+                        {"v_mps", c.v_mps},
+                        {"w_radps", c.w_radps},
+                        {"approach_mps", c.approach_mps},
+                        {"x_m", c.pose.x_m},
+                        {"y_m", c.pose.y_m}});
+  }
+  return {{"dx_m", t.dx_m},
+          {"dy_m", t.dy_m},
+          {"dyaw_rad", t.dyaw_rad},
+          {"time_s", t.time_s},
+          {"t_min_s", t.t_min_s},
+          {"path_m", t.path_m},
+          {"collided", t.collided},
+          {"contact_robot_moving", t.contact_robot_moving},
+          {"contact_robot_still", t.contact_robot_still},
+          {"contacts", contacts},
+          {"success", t.success},
+          {"reason", t.reason},
+          {"goal_refinements", t.goal_refinements},
+          {"final_state", t.final_state},
+          {"samples_lost", t.samples_lost}};
 }
 
 Summary summarize(const sim::World& world, const core::RobotConfig& robot,
@@ -273,6 +335,8 @@ Summary summarize(const sim::World& world, const core::RobotConfig& robot,
     s.mean_abs_dyaw_rad += std::abs(t.dyaw_rad);
     s.mean_time_s += t.time_s;
     s.collisions += t.collided ? 1 : 0;
+    s.contacts_robot_moving += t.contact_robot_moving ? 1 : 0;
+    s.contacts_robot_still += t.contact_robot_still ? 1 : 0;
     successes += t.success ? 1 : 0;
     cycles.insert(cycles.end(), t.cycle_times_s.begin(), t.cycle_times_s.end());
     cpu_cycles.insert(cpu_cycles.end(), t.cycle_cpu_times_s.begin(), t.cycle_cpu_times_s.end());
@@ -309,19 +373,8 @@ nlohmann::json toJson(const sim::World& world, const std::string& robot_file,
   j["control_period_s"] = options.control_period_s;
   j["via"] = options.via;
   nlohmann::json arr = nlohmann::json::array();
-  for (const auto& t : trials) {
-    arr.push_back({{"dx_m", t.dx_m},
-                   {"dy_m", t.dy_m},
-                   {"dyaw_rad", t.dyaw_rad},
-                   {"time_s", t.time_s},
-                   {"path_m", t.path_m},
-                   {"collided", t.collided},
-                   {"success", t.success},
-                   {"reason", t.reason},
-                   {"goal_refinements", t.goal_refinements},
-                   {"final_state", t.final_state},
-                   {"samples_lost", t.samples_lost}});
-  }
+  for (const auto& t : trials)
+    arr.push_back(trialJson(t));
   j["trials"] = arr;
   j["summary"] = {{"mean_pos_err_m", s.mean_pos_err_m},
                   {"max_pos_err_m", s.max_pos_err_m},
@@ -329,7 +382,9 @@ nlohmann::json toJson(const sim::World& world, const std::string& robot_file,
                   {"mean_time_s", s.mean_time_s},
                   {"t_min_s", s.t_min_s},
                   {"success_rate", s.success_rate},
-                  {"collisions", s.collisions}};
+                  {"collisions", s.collisions},
+                  {"contacts_robot_moving", s.contacts_robot_moving},
+                  {"contacts_robot_still", s.contacts_robot_still}};
   j["timing"] = {{"control_cycle_median_ms", s.cycle_median_ms},
                  {"control_cycle_p99_ms", s.cycle_p99_ms},
                  {"control_cycle_max_ms", s.cycle_max_ms},
@@ -355,12 +410,13 @@ std::string humanTable(const sim::World& world, const Summary& s) {
   os << "world " << world.name << ": " << s.trials << " trials, t_min " << std::setprecision(2)
      << s.t_min_s << " s\n";
   os << "                      mean err   max err   mean |dyaw|   mean time   success   "
-        "collisions\n";
+        "collisions   moved into   walked into\n";
   os << "  ClickGo             " << std::setw(6) << std::setprecision(1) << s.mean_pos_err_m * 100
      << " cm  " << std::setw(5) << s.max_pos_err_m * 100 << " cm  " << std::setw(7)
      << std::setprecision(3) << s.mean_abs_dyaw_rad << " rad  " << std::setw(7)
      << std::setprecision(2) << s.mean_time_s << " s  " << std::setw(6) << std::setprecision(0)
-     << s.success_rate * 100 << " %  " << std::setw(8) << s.collisions << "\n";
+     << s.success_rate * 100 << " %  " << std::setw(10) << s.collisions << "   " << std::setw(10)
+     << s.contacts_robot_moving << "   " << std::setw(11) << s.contacts_robot_still << "\n";
   if (const auto p = paperFigures(world.name)) {
     os << "  paper (" << p->table << ")    " << std::setw(6) << std::setprecision(1)
        << p->mean_pos_err_m * 100 << " cm  " << std::setw(5) << p->max_pos_err_m * 100 << " cm  ";

@@ -71,7 +71,11 @@ struct TrialResult {
   double dyaw_rad = 0.0;
   double time_s = 0.0;  ///< click to arrival (or to the end of the trial)
   double path_m = 0.0;
-  bool collided = false;
+  bool collided = false;                      ///< any contact (either kind)
+  bool contact_robot_moving = false;          ///< the robot moved into something
+  bool contact_robot_still = false;           ///< a person walked into the robot at rest
+  std::vector<sim::CollisionEvent> contacts;  ///< the first contact of each kind, in time order
+  double t_min_s = 0.0;                       ///< time-optimal straight drive to this goal
   bool success = false;
   std::string reason;                     ///< why it failed, or "" when it succeeded
   std::string final_state;                ///< navigation state at the end
@@ -92,6 +96,8 @@ struct Summary {
   double mean_pos_err_m = 0.0, max_pos_err_m = 0.0, mean_abs_dyaw_rad = 0.0;
   double mean_time_s = 0.0, t_min_s = 0.0, success_rate = 0.0;
   int collisions = 0;
+  int contacts_robot_moving = 0;  ///< trials where the robot moved into something
+  int contacts_robot_still = 0;   ///< trials where a person walked into the robot at rest
   double cycle_median_ms = 0.0, cycle_p99_ms = 0.0, cycle_max_ms = 0.0;  ///< wall time
   double cycle_cpu_median_ms = 0.0, cycle_cpu_p99_ms = 0.0;              ///< CPU time
   double speed_x_realtime = 0.0;      ///< simulated time / wall time
@@ -120,6 +126,12 @@ Summary summarize(const sim::World& world, const core::RobotConfig& robot,
 
 /// @brief The paper's figures for a world name (open_space, doorway, block), if any.
 std::optional<PaperFigures> paperFigures(const std::string& world_name);
+
+/// @brief One trial's JSON object (the report's fields, the contacts told apart, diagnostics).
+nlohmann::json trialJson(const TrialResult& trial);
+
+/// @brief The reason text of a contact ("contact: the robot moved into obstacle 2 at 0.31 m/s").
+std::string contactReason(const sim::CollisionEvent& contact);
 
 nlohmann::json toJson(const sim::World& world, const std::string& robot_file,
                       const RunOptions& options, const std::vector<TrialResult>& trials,

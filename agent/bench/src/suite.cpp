@@ -158,10 +158,12 @@ std::string familyTable(const FamilyRun& run, const FamilySummary& s, const RunO
   for (const auto& t : run.trials) {
     if (t.success)
       continue;
-    std::string r = t.reason;
-    const auto at = r.find(" (t ");
-    if (at != std::string::npos)
-      r = r.substr(0, at);
+    std::string r = t.reason.substr(0, t.reason.find(';'));  // the first reason
+    for (const char* detail : {" (t ", " at "}) {  // when, how fast: not part of the group
+      const auto at = r.find(detail);
+      if (at != std::string::npos)
+        r = r.substr(0, at);
+    }
     const auto colon = r.find(':', r.find(':') + 1);  // "failed: stuck: no progress ..."
     if (r.rfind("failed:", 0) == 0 && colon != std::string::npos)
       r = r.substr(0, colon);

@@ -16,7 +16,7 @@ add_library(clickgo::nav ALIAS clickgo_nav)
 target_include_directories(clickgo_nav PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(clickgo_nav
-  PUBLIC clickgo::core clickgo::driver
+  PUBLIC clickgo::core clickgo::driver clickgo::tracking
   PRIVATE opencv_imgproc mrpt::nav mrpt::slam mrpt::maps spdlog::spdlog clickgo_warnings)
 target_compile_definitions(clickgo_nav PUBLIC
   CLICKGO_NAV_DEFAULT_INI="${CLICKGO_RESOURCE_DIR}/nav/reactive.ini")

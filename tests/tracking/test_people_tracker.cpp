@@ -6,69 +6,14 @@
 #include <random>
 
 #include "clickgo/tracking/people_tracker.hpp"
+#include "scene_scan.hpp"
 
 using namespace clickgo;
 using namespace clickgo::tracking;
 
 namespace {
 
-struct Circle {
-  Eigen::Vector2d centre;
-  double radius;
-};
-struct Segment {
-  Eigen::Vector2d a, b;
-};
-struct Scene {
-  std::vector<Circle> circles;
-  std::vector<Segment> walls;
-};
-
-double rayCircle(const Eigen::Vector2d& o, const Eigen::Vector2d& d, const Circle& c) {
-  const Eigen::Vector2d oc = o - c.centre;
-  const double b = oc.dot(d);
-  const double disc = b * b - (oc.squaredNorm() - c.radius * c.radius);
-  if (disc < 0.0)
-    return std::numeric_limits<double>::infinity();
-  const double t = -b - std::sqrt(disc);
-  return t > 0.0 ? t : std::numeric_limits<double>::infinity();
-}
-
-double raySegment(const Eigen::Vector2d& o, const Eigen::Vector2d& d, const Segment& s) {
-  const Eigen::Vector2d e = s.b - s.a;
-  const double den = d.x() * e.y() - d.y() * e.x();
-  if (std::abs(den) < 1e-12)
-    return std::numeric_limits<double>::infinity();
-  const Eigen::Vector2d w = s.a - o;
-  const double t = (w.x() * e.y() - w.y() * e.x()) / den;
-  const double u = (w.x() * d.y() - w.y() * d.x()) / den;
-  return (t > 0.0 && u >= 0.0 && u <= 1.0) ? t : std::numeric_limits<double>::infinity();
-}
-
-/// A 360-beam scan from the robot at `robot` (sensor at the base), with range noise.
-agent::LidarScan castScan(const Scene& scene, const core::Pose2D& robot, double stamp_s,
-                          std::mt19937& rng, double noise_m = 0.01) {
-  agent::LidarScan s;
-  s.stamp_s = stamp_s;
-  s.angle_increment_rad = 2.0 * M_PI / 360.0;
-  s.angle_min_rad = -M_PI;
-  s.range_max_m = 8.0;
-  std::normal_distribution<double> n(0.0, noise_m);
-  const Eigen::Vector2d o(robot.x_m, robot.y_m);
-  for (int i = 0; i < 360; ++i) {
-    const double a = robot.yaw_rad + s.angle_rad(static_cast<std::size_t>(i));
-    const Eigen::Vector2d d(std::cos(a), std::sin(a));
-    double t = std::numeric_limits<double>::infinity();
-    for (const auto& c : scene.circles)
-      t = std::min(t, rayCircle(o, d, c));
-    for (const auto& w : scene.walls)
-      t = std::min(t, raySegment(o, d, w));
-    s.ranges_m.push_back(std::isfinite(t) && t < s.range_max_m
-                             ? static_cast<float>(t + n(rng))
-                             : std::numeric_limits<float>::quiet_NaN());
-  }
-  return s;
-}
+using namespace clickgo::tracking::test;
 
 Scene corridor() {
   Scene s;
@@ -119,6 +64,28 @@ TEST(PeopleTracker, StaticThingsNeverMoveWhileTheRobotDrivesPastThem) {
     ASSERT_TRUE(tracker.movingTracks().empty()) << "at t = " << t;
   }
   EXPECT_FALSE(tracker.tracks().empty()) << "the small static things are tracked, not moving";
+}
+
+TEST(PeopleTracker, DoorJambsNeverMoveWhileTheRobotDrivesThroughTheDoor) {
+  // The walls beside a 0.9 m door, seen at grazing angles from close by: the visible piece of
+  // each wall changes every scan, and must not read as someone walking.
+  for (const double thickness_m : {0.0, 0.1}) {
+    PeopleTracker tracker;
+    std::mt19937 rng(7);
+    Scene scene;
+    for (const double x : {1.0, 1.0 + thickness_m}) {
+      scene.walls.push_back({{x, 0.45}, {x, 3.0}});
+      scene.walls.push_back({{x, -3.0}, {x, -0.45}});
+    }
+    scene.walls.push_back({{1.0, 0.45}, {1.0 + thickness_m, 0.45}});
+    scene.walls.push_back({{1.0, -0.45}, {1.0 + thickness_m, -0.45}});
+    for (int k = 0; k <= 60; ++k) {
+      const double t = 0.1 * k;
+      const core::Pose2D robot{-1.0 + 0.4 * t, 0.03 * std::sin(2.0 * t), 0.05 * std::sin(t)};
+      tracker.update(castScan(scene, robot, t, rng), robot);
+      ASSERT_TRUE(tracker.movingTracks().empty()) << "at t = " << t << ", wall " << thickness_m;
+    }
+  }
 }
 
 TEST(PeopleTracker, APersonWhoStopsIsNoLongerPredictedAhead) {

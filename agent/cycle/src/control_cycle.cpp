@@ -80,6 +80,12 @@ const CycleOutput& ControlCycle::act(bool tick_now) {
     next_nav_tick_s_ = t_s + config_.nav_period_s;
   }
   const bool goal_driving = core::isGoalDriving(controller_.status().state);
+  {
+    std::vector<safety::MovingDisc> people;
+    for (const auto& p : controller_.people())
+      people.push_back({p.position_m, p.velocity_mps, p.radius_m});
+    supervisor_.setPeople(std::move(people));
+  }
   output_.safety = supervisor_.update(output_.nav.v_mps, output_.nav.w_radps, goal_driving);
   if (output_.safety.cancel_goal) {
     controller_.cancel();  // the operator's joystick took over

@@ -5,9 +5,8 @@
 #include <cmath>
 #include <deque>
 #include <exception>
-#include <utility>
-
 #include <opencv2/imgproc.hpp>
+#include <utility>
 
 #include "clickgo/nav/final_approach.hpp"
 #include "clickgo/nav/goal_pipeline.hpp"
@@ -43,6 +42,7 @@ struct Controller::Impl {
   FinalApproach approach;
   FrameStore frames;
   std::optional<agent::LidarScan> scan;
+  tracking::PeopleTracker tracker;
   std::function<void(const NavStatusInfo&)> callback;
   GoalRefiner refiner;
   struct GreyFrame {
@@ -148,6 +148,7 @@ struct Controller::Impl {
           return lc;
         }()),
         approach(limitsFor(robot, config)),
+        tracker(config.tracking),
         refiner(rig) {
     if (config.navigator_ini.empty())
       config.navigator_ini = CLICKGO_NAV_DEFAULT_INI;
@@ -443,6 +444,10 @@ void Controller::onScan(const agent::LidarScan& scan) {
   } catch (const std::exception& e) {
     spdlog::warn("scan matching failed: {}", e.what());
   }
+  if (impl_->config.track_people) {
+    const auto at_scan = impl_->localizer.poseAt(scan.stamp_s);
+    impl_->tracker.update(scan, at_scan ? *at_scan : impl_->localizer.pose());
+  }
   impl_->scan = scan;
 }
 
@@ -466,8 +471,7 @@ void Controller::onFrame(const agent::CameraFrame& frame) {
 
 bool Controller::wantsFrameImage() const {
   return impl_->config.refine_goal && impl_->has_goal &&
-         impl_->status.state == NavState::navigating &&
-         impl_->refiner.due(impl_->distanceToGoal());
+         impl_->status.state == NavState::navigating && impl_->refiner.due(impl_->distanceToGoal());
 }
 
 GoalResult Controller::submitClick(const ClickGoal& goal) {
@@ -554,6 +558,16 @@ std::optional<core::Pose2D> Controller::poseAt(double stamp_s) const {
 
 void Controller::setStateCallback(std::function<void(const NavStatusInfo&)> callback) {
   impl_->callback = std::move(callback);
+}
+
+std::vector<tracking::PeopleTracker::Predicted> Controller::people() const {
+  if (!impl_->config.track_people)
+    return {};
+  return impl_->tracker.predicted(impl_->localizer.pose(), impl_->clock.now_s());
+}
+
+const tracking::PeopleTracker& Controller::tracker() const {
+  return impl_->tracker;
 }
 
 }  // namespace clickgo::nav

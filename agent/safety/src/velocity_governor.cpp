@@ -74,12 +74,50 @@ VelocityGovernor::VelocityGovernor(core::Polygon2D footprint_m, GovernorConfig c
   }
 }
 
-void VelocityGovernor::setObstaclePoints(std::vector<Eigen::Vector2d> points_m) {
-  points_m_.clear();
-  points_m_.reserve(points_m.size());
+namespace {
+
+/// Finite points outside the footprint (the rest are the robot itself, or garbage).
+std::vector<Eigen::Vector2d> outside(const core::Polygon2D& footprint_m,
+                                     const std::vector<Eigen::Vector2d>& points_m) {
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(points_m.size());
   for (const auto& p : points_m) {
-    if (p.allFinite() && !core::pointInPolygon(footprint_m_, p)) {
-      points_m_.push_back(p);
+    if (p.allFinite() && !core::pointInPolygon(footprint_m, p)) {
+      out.push_back(p);
+    }
+  }
+  return out;
+}
+
+/// Distance from a point to a polygon's outline, 0 inside it.
+double distanceToPolygon(const core::Polygon2D& polygon, const Eigen::Vector2d& p) {
+  if (polygon.empty() || core::pointInPolygon(polygon, p)) {
+    return 0.0;
+  }
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d& b = polygon[(i + 1) % polygon.size()];
+    const Eigen::Vector2d ab = b - a;
+    const double len2 = ab.squaredNorm();
+    const double u = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, (a + u * ab - p).norm());
+  }
+  return best;
+}
+
+}  // namespace
+
+void VelocityGovernor::setObstaclePoints(std::vector<Eigen::Vector2d> points_m) {
+  points_m_ = outside(footprint_m_, points_m);
+}
+
+void VelocityGovernor::setPeople(std::vector<MovingDisc> people) {
+  people_.clear();
+  for (const MovingDisc& d : people) {
+    if (d.position_m.allFinite() && d.velocity_mps.allFinite() && std::isfinite(d.radius_m) &&
+        d.radius_m >= 0.0) {
+      people_.push_back(d);
     }
   }
 }
@@ -90,6 +128,7 @@ void VelocityGovernor::setScan(const agent::LidarScan& scan) {
 
 void VelocityGovernor::clearObstacles() {
   points_m_.clear();
+  people_.clear();
 }
 
 void VelocityGovernor::reset() {
@@ -133,6 +172,20 @@ double VelocityGovernor::freeDistance(double v_mps, double w_radps, double look_
   for (double d = step; d <= look_ahead_m + 1e-12; d += step) {
     if (hitsAt(arcPose(v_mps, w_radps, d / speed), near)) {
       return d - step;  // last free sample
+    }
+  }
+  return kInf;
+}
+
+double VelocityGovernor::personHitTime(double v_mps, double w_radps) const {
+  constexpr double kStep_s = 0.05;
+  for (double t = 0.0; t <= config_.people_horizon_s + 1e-9; t += kStep_s) {
+    const core::Pose2D inv = core::inverse(arcPose(v_mps, w_radps, t));
+    for (const MovingDisc& d : people_) {
+      const Eigen::Vector2d c = core::transformPoint(inv, d.position_m + d.velocity_mps * t);
+      if (distanceToPolygon(footprint_m_, c) < d.radius_m + config_.people_margin_m) {
+        return t;
+      }
     }
   }
   return kInf;
@@ -211,6 +264,40 @@ GovernedCommand VelocityGovernor::govern(double v_mps, double w_radps, double no
         w *= scale;  // keep the arc's curvature
         raise(Limit::slow_zone);
       }
+    }
+  }
+  // 2b. People: keep out of where they will be (same curvature, slower, stopped, or back).
+  if (!people_.empty() && !std::isfinite(personHitTime(v, w))) {
+    // The command keeps clear.
+  } else if (!people_.empty()) {
+    const double curvature = std::abs(v) > 1e-9 ? w / v : 0.0;
+    double best_v = 0.0, best_hit = -1.0;
+    bool found = false;
+    for (const double f : {0.75, 0.5, 0.25, 0.0}) {
+      const double vc = v * f;
+      const double hit = personHitTime(vc, std::abs(v) > 1e-9 ? curvature * vc : 0.0);
+      if (!std::isfinite(hit)) {
+        best_v = vc;
+        found = true;
+        break;
+      }
+      if (hit > best_hit) {
+        best_hit = hit;
+        best_v = vc;
+      }
+    }
+    if (!found && std::abs(v) > 1e-9) {
+      // Driven, and even standing still is in someone's way: back off if that is clearer.
+      const double back = -config_.back_off_mps;
+      const double back_hit = personHitTime(back, 0.0);
+      if (back_hit > best_hit && freeDistance(back, 0.0, 0.3) > 0.3) {
+        best_v = back;
+      }
+    }
+    if (best_v != v) {
+      w = std::abs(v) > 1e-9 ? curvature * best_v : w;
+      v = best_v;
+      raise(v == 0.0 ? Limit::obstacle : Limit::slow_zone);
     }
   }
   if (std::abs(v) <= 1e-9 && std::abs(w) > 1e-9) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <tuple>
+#include <unordered_map>
 
 namespace clickgo::tracking {
 
@@ -13,17 +14,34 @@ bool finitePose(const core::Pose2D& p) {
   return std::isfinite(p.x_m) && std::isfinite(p.y_m) && std::isfinite(p.yaw_rad);
 }
 
+/// A piece of a wall: long enough to tell, and every point near the chord from its first to
+/// its last point. People are round (a body's arc bulges from its chord by several cm).
+template <class Hits>
+bool lineLike(const Hits& g, const TrackerConfig& c) {
+  const Eigen::Vector2d a = g.front().p, b = g.back().p;
+  const double chord = (b - a).norm();
+  if (chord < c.line_min_length_m)
+    return false;
+  const Eigen::Vector2d n = Eigen::Vector2d(a.y() - b.y(), b.x() - a.x()) / chord;
+  double bulge = 0.0;
+  for (const auto& h : g)
+    bulge = std::max(bulge, std::abs((h.p - a).dot(n)));
+  return bulge < c.line_tolerance_m;
+}
+
 }  // namespace
 
 PeopleTracker::PeopleTracker(TrackerConfig config) : config_(config) {}
 
 void PeopleTracker::reset() {
   tracks_.clear();
+  cells_.clear();
   last_stamp_s_ = -1.0;
 }
 
-std::vector<PeopleTracker::Cluster> PeopleTracker::clusters(const agent::LidarScan& scan,
-                                                            const core::Pose2D& robot_odom) const {
+std::vector<PeopleTracker::Cluster> PeopleTracker::clusters(
+    const agent::LidarScan& scan, const core::Pose2D& robot_odom,
+    std::vector<Eigen::Vector2d>* points_odom) const {
   // Returns in the odometry frame, in beam order, with their beam index.
   const core::Pose2D sensor = core::compose(robot_odom, scan.sensor_pose);
   const std::size_t n = scan.ranges_m.size();
@@ -84,15 +102,52 @@ std::vector<PeopleTracker::Cluster> PeopleTracker::clusters(const agent::LidarSc
       nearest_m = std::min(nearest_m, static_cast<double>(scan.ranges_m[h.beam]));
     }
     const double width = (hi - lo).norm();
-    if (width > config_.max_width_m)
+    if (width > config_.max_width_m || lineLike(g, config_))
       continue;
     if (!clearSide(beside(g.front().beam, -1), nearest_m) ||
         !clearSide(beside(g.back().beam, +1), nearest_m)) {
       continue;
     }
-    out.push_back({0.5 * (lo + hi), 0.5 * width});
+    std::size_t on_static = 0;
+    for (const auto& h : g)
+      on_static += isStatic(h.p, scan.stamp_s) ? 1 : 0;
+    out.push_back({0.5 * (lo + hi), 0.5 * width,
+                   static_cast<double>(on_static) / static_cast<double>(g.size())});
   }
+  points_odom->clear();
+  for (const Hit& h : hits)
+    points_odom->push_back(h.p);
   return out;
+}
+
+std::int64_t PeopleTracker::cellKey(const Eigen::Vector2d& p) const {
+  const double c = std::max(config_.static_cell_m, 1e-3);
+  const auto ix = static_cast<std::int64_t>(std::floor(p.x() / c));
+  const auto iy = static_cast<std::int64_t>(std::floor(p.y() / c));
+  return (ix << 32) ^ (iy & 0xffffffffLL);
+}
+
+bool PeopleTracker::isStatic(const Eigen::Vector2d& p, double t_s) const {
+  const auto it = cells_.find(cellKey(p));
+  return it != cells_.end() && t_s - it->second.last_s <= config_.static_gap_s &&
+         it->second.last_s - it->second.first_s >= config_.static_span_s;
+}
+
+void PeopleTracker::remember(const std::vector<Eigen::Vector2d>& points_odom, double t_s) {
+  for (const auto& p : points_odom) {
+    if (!p.allFinite() || p.cwiseAbs().maxCoeff() > 1e6)
+      continue;
+    Cell& c = cells_[cellKey(p)];
+    if (c.last_s < 0.0 || t_s - c.last_s > config_.static_gap_s)
+      c.first_s = t_s;  // seen again after a gap: a new stay
+    c.last_s = t_s;
+  }
+  for (auto it = cells_.begin(); it != cells_.end();) {
+    if (t_s - it->second.last_s > config_.static_gap_s)
+      it = cells_.erase(it);
+    else
+      ++it;
+  }
 }
 
 void PeopleTracker::update(const agent::LidarScan& scan, const core::Pose2D& robot_odom) {
@@ -105,7 +160,9 @@ void PeopleTracker::update(const agent::LidarScan& scan, const core::Pose2D& rob
   if (last_stamp_s_ >= 0.0 && t <= last_stamp_s_)
     return;  // old or repeated scan
   last_stamp_s_ = t;
-  const std::vector<Cluster> found = clusters(scan, robot_odom);
+  std::vector<Eigen::Vector2d> points_odom;
+  const std::vector<Cluster> found = clusters(scan, robot_odom, &points_odom);
+  remember(points_odom, t);
 
   // Greedy nearest matching of clusters to the tracks' predictions, within the gate.
   std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
@@ -144,7 +201,9 @@ void PeopleTracker::update(const agent::LidarScan& scan, const core::Pose2D& rob
     ++tr.hits;
     const double v = tr.velocity_mps.norm();
     const bool travelled = (tr.position_m - tr.first_position_m).norm() >= config_.min_travel_m;
-    if (tr.moving) {
+    if (found[ci].static_fraction > config_.max_static_fraction) {
+      tr.moving = false;  // on what has stood there for a while: a wall, furniture
+    } else if (tr.moving) {
       tr.moving = v > 0.5 * config_.moving_speed_mps;
     } else {
       tr.moving = tr.hits >= config_.confirm_scans && v > config_.moving_speed_mps && travelled;
@@ -203,6 +262,27 @@ std::vector<Eigen::Vector2d> PeopleTracker::predictedPoints(const core::Pose2D& 
             core::transformPoint(to_base, c + r * Eigen::Vector2d(std::cos(a), std::sin(a))));
       }
     }
+  }
+  return out;
+}
+
+std::vector<PeopleTracker::Predicted> PeopleTracker::predicted(const core::Pose2D& robot_odom_now,
+                                                               double now_s) const {
+  std::vector<Predicted> out;
+  if (!finitePose(robot_odom_now) || !std::isfinite(now_s))
+    return out;
+  const core::Pose2D to_base = core::inverse(robot_odom_now);
+  const double c = std::cos(to_base.yaw_rad), s = std::sin(to_base.yaw_rad);
+  for (const Track& tr : tracks_) {
+    if (!tr.moving)
+      continue;
+    const double since_s = std::max(0.0, now_s - tr.last_seen_s);
+    Predicted p;
+    p.position_m = core::transformPoint(to_base, tr.position_m + tr.velocity_mps * since_s);
+    p.velocity_mps = {c * tr.velocity_mps.x() - s * tr.velocity_mps.y(),
+                      s * tr.velocity_mps.x() + c * tr.velocity_mps.y()};
+    p.radius_m = std::max(tr.radius_m, config_.person_radius_m);
+    out.push_back(p);
   }
   return out;
 }

@@ -19,6 +19,7 @@
 #include "clickgo/core/projection.hpp"
 #include "clickgo/core/robot_config.hpp"
 #include "clickgo/core/states.hpp"
+#include "clickgo/tracking/people_tracker.hpp"
 
 namespace clickgo::nav {
 
@@ -66,6 +67,13 @@ struct ControllerConfig {
   /// Refine far clicked goals (>= 2.5 m) from closer frames while driving (goal_refiner.hpp);
   /// needs frames with images (onFrame) at the clicked frame and as the robot gets closer.
   bool refine_goal = true;
+  /// Follow moving obstacles (people) in the scans (people_tracker.hpp); people() gives
+  /// them to the safety supervisor, which keeps every command out of where they will be.
+  /// They are not obstacles for the reactive navigator: given their predicted paths as
+  /// obstacles, it swerved to pass in front of people (tried: 60-80 % success instead of
+  /// 100 % on a crossing person); waiting behind the crossing line is what people expect.
+  bool track_people = true;
+  tracking::TrackerConfig tracking;
 };
 
 class Controller {
@@ -107,6 +115,10 @@ class Controller {
   std::vector<core::Pose2D> plannedPath() const;             ///< odometry frame; empty if none
   core::Pose2D pose() const;                                 ///< corrected odometry pose, now
   std::optional<core::Pose2D> poseAt(double stamp_s) const;  ///< from the pose history
+  /// The people being tracked and moving, in the base frame now (empty when nobody moves
+  /// or tracking is off).
+  std::vector<tracking::PeopleTracker::Predicted> people() const;
+  const tracking::PeopleTracker& tracker() const;
   /// Called on every state change (same thread as the call that caused it).
   void setStateCallback(std::function<void(const NavStatusInfo&)> callback);
 

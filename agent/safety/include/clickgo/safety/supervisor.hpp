@@ -81,6 +81,9 @@ class Supervisor {
 
   // ----- sensors -----
   void onScan(const agent::LidarScan& scan);
+  /// @brief The people being tracked (base frame now): the governor keeps every command
+  /// out of their way (VelocityGovernor::setPeople).
+  void setPeople(std::vector<MovingDisc> people) { governor_.setPeople(std::move(people)); }
   /// @brief A new odometry sample arrived.
   void onOdometry() { odometry_.onSample(sensor_.now_s()); }
 

@@ -25,11 +25,21 @@ struct GovernorConfig {
   double min_speed_mps = 0.03;         ///< a cap below this is a stop
   double turn_check_rad = core::degToRad(20.0);  ///< in-place rotation checked this far ahead
   double step_m = 0.02;                          ///< sweep resolution along the path
-  double max_dt_s = 0.1;  ///< longer gaps between calls count as this for slewing
+  double max_dt_s = 0.1;          ///< longer gaps between calls count as this for slewing
+  double people_horizon_s = 1.5;  ///< how far ahead the robot keeps out of people's way
+  double people_margin_m = 0.1;   ///< kept between the footprint and a person, meanwhile
+  double back_off_mps = 0.15;     ///< backing off from a person heading into the robot
 };
 
 /// @brief Builds a GovernorConfig from a robot file (limits), other fields default.
 GovernorConfig governorConfigFor(const core::RobotConfig& robot);
+
+/// @brief A person (or any moving obstacle) as the tracker predicts it, in the base frame.
+struct MovingDisc {
+  Eigen::Vector2d position_m{0.0, 0.0};
+  Eigen::Vector2d velocity_mps{0.0, 0.0};
+  double radius_m = 0.25;
+};
 
 /// @brief Why the governor changed a command.
 enum class Limit {
@@ -60,6 +70,13 @@ class VelocityGovernor {
   void setScan(const agent::LidarScan& scan);
   /// @brief Obstacle points directly in the base frame (tests, tools).
   void setObstaclePoints(std::vector<Eigen::Vector2d> points_m);
+  /// @brief The people being tracked (base frame now: position, velocity, radius). Each
+  /// command is checked against where they will be over people_horizon_s: the robot
+  /// following the command must keep people_margin_m from every person at every moment.
+  /// The fastest of the command, 3/4, 1/2 and 1/4 of it, or a stop, that does is taken;
+  /// when even standing still would be in a person's way, backing off slowly (if the way
+  /// behind is clear). Replaces the last set.
+  void setPeople(std::vector<MovingDisc> people);
   void clearObstacles();
 
   /// @brief Governs one command at time now_s (the injected clock). Never throws.
@@ -72,6 +89,9 @@ class VelocityGovernor {
   /// an obstacle point (infinity if none within look_ahead_m). Points already inside the
   /// footprint are ignored (self returns).
   double freeDistance(double v_mps, double w_radps, double look_ahead_m) const;
+  /// @brief When (seconds from now) following (v, w) first comes within people_margin_m of a
+  /// person, within people_horizon_s; infinity if never.
+  double personHitTime(double v_mps, double w_radps) const;
   /// @brief True if rotating in place by up to angle_rad (signed) makes the footprint hit.
   bool rotationBlocked(double angle_rad) const;
 
@@ -86,6 +106,7 @@ class VelocityGovernor {
   double footprint_radius_m_ = 0.0;
   GovernorConfig config_;
   std::vector<Eigen::Vector2d> points_m_;  ///< outside the footprint
+  std::vector<MovingDisc> people_;
   double last_v_mps_ = 0.0;
   double last_w_radps_ = 0.0;
   std::optional<double> last_time_s_;

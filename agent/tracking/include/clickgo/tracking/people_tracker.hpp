@@ -6,14 +6,16 @@
 /// Each scan is cut into clusters (returns of consecutive beams closer than cluster_gap_m); a
 /// cluster of person size (a body or a pair of legs: at most max_width_m across) that stands
 /// in front of what is beside it (the neighbouring beams have no return or one at least
-/// depth_jump_m farther: a sparsely sampled piece of wall does not) is matched to the
+/// depth_jump_m farther: a sparsely sampled piece of wall does not) and is not straight (a
+/// piece of wall seen at a grazing angle is; a body is round) is matched to the
 /// nearest track within gate_m of where that track should be now, or starts a new one. A track
 /// follows its cluster's centre with an alpha-beta filter. It counts as **moving** once it has
 /// been seen in confirm_scans scans, has a filtered speed above moving_speed_mps and has
 /// moved at least min_travel_m from where it was first seen: static things (a chair leg, the
 /// end of a wall whose visible part changes as the robot drives) do not travel that far, so
-/// they never become moving. Walls and large objects (wider clusters) are not tracked; they
-/// are static obstacles as before.
+/// they never become moving; nor does a cluster lying mostly on cells that have had returns
+/// for static_span_s (something standing there). Walls and large objects (wider clusters) are not
+/// tracked; they are static obstacles as before.
 ///
 /// predictedPoints() turns each moving track into obstacle points: its disc (radius_m of the
 /// person, at least person_radius_m) at now and every horizon_step_s up to horizon_s ahead,
@@ -26,6 +28,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 #include "clickgo/agent/robot_driver.hpp"
@@ -38,6 +41,8 @@ struct TrackerConfig {
   int min_cluster_points = 2;      ///< fewer returns: noise
   double max_width_m = 0.9;        ///< wider clusters are walls or furniture (not tracked)
   double depth_jump_m = 0.3;       ///< a cluster's neighbouring beams are this much farther
+  double line_min_length_m = 0.2;  ///< a cluster at least this long ...
+  double line_tolerance_m = 0.04;  ///< ... with every point this near its chord is a wall
   double gate_m = 0.6;             ///< a cluster this far from a track's prediction is new
   double alpha = 0.5;              ///< position gain of the alpha-beta filter
   double beta = 0.2;               ///< velocity gain
@@ -46,10 +51,18 @@ struct TrackerConfig {
   double moving_speed_mps = 0.15;  ///< filtered speed above this ...
   double min_travel_m = 0.25;      ///< ... and this far from where it was first seen
   double forget_s = 0.6;           ///< a track unseen for this long is dropped
-  double person_radius_m = 0.25;   ///< smallest disc a moving track is predicted as
-  double horizon_s = 1.5;          ///< how far ahead a moving track is predicted
-  double horizon_step_s = 0.1;     ///< spacing of the predicted discs
-  int disc_points = 12;            ///< points on each predicted disc's rim
+  /// Static memory: an odometry-frame cell with returns for static_span_s, never more than
+  /// static_gap_s apart, holds something that stands there; a cluster with more than
+  /// max_static_fraction of its returns on such cells is not moving (a piece of wall whose
+  /// visible part slides as the robot drives by; a walking person reaches new cells).
+  double static_cell_m = 0.1;
+  double static_span_s = 2.0;
+  double static_gap_s = 0.5;
+  double max_static_fraction = 0.5;
+  double person_radius_m = 0.25;  ///< smallest disc a moving track is predicted as
+  double horizon_s = 1.5;         ///< how far ahead a moving track is predicted
+  double horizon_step_s = 0.1;    ///< spacing of the predicted discs
+  int disc_points = 12;           ///< points on each predicted disc's rim
 };
 
 struct Track {
@@ -80,17 +93,35 @@ class PeopleTracker {
   /// predicted discs from now_s to now_s + horizon_s; empty when nobody moves.
   std::vector<Eigen::Vector2d> predictedPoints(const core::Pose2D& robot_odom_now,
                                                double now_s) const;
+  /// @brief Every moving track now (extrapolated to now_s), in the robot base frame at
+  /// robot_odom_now: position, velocity, radius (at least person_radius_m).
+  struct Predicted {
+    Eigen::Vector2d position_m;
+    Eigen::Vector2d velocity_mps;
+    double radius_m = 0.0;
+  };
+  std::vector<Predicted> predicted(const core::Pose2D& robot_odom_now, double now_s) const;
   const TrackerConfig& config() const { return config_; }
 
  private:
   struct Cluster {
     Eigen::Vector2d centre_m;
     double radius_m = 0.0;
+    double static_fraction = 0.0;  ///< of its returns on cells that have been occupied a while
   };
-  std::vector<Cluster> clusters(const agent::LidarScan& scan, const core::Pose2D& robot_odom) const;
+  struct Cell {
+    double first_s = -1.0;  ///< start of the current stay (returns at most static_gap_s apart)
+    double last_s = -1.0;
+  };
+  std::vector<Cluster> clusters(const agent::LidarScan& scan, const core::Pose2D& robot_odom,
+                                std::vector<Eigen::Vector2d>* points_odom) const;
+  std::int64_t cellKey(const Eigen::Vector2d& p) const;
+  bool isStatic(const Eigen::Vector2d& p, double t_s) const;
+  void remember(const std::vector<Eigen::Vector2d>& points_odom, double t_s);
 
   TrackerConfig config_;
   std::vector<Track> tracks_;
+  std::unordered_map<std::int64_t, Cell> cells_;  ///< odometry-frame cells with returns
   std::uint32_t next_id_ = 1;
   double last_stamp_s_ = -1.0;
 };

@@ -11,6 +11,8 @@ add_library(clickgo_nav
   src/reactive_navigator.cpp
   src/final_approach.cpp
   src/goal_refiner.cpp
+  src/local_grid.cpp
+  src/passage_guide.cpp
   src/controller.cpp)
 add_library(clickgo::nav ALIAS clickgo_nav)
 target_include_directories(clickgo_nav PUBLIC

@@ -12,6 +12,7 @@
 #include "clickgo/nav/goal_pipeline.hpp"
 #include "clickgo/nav/goal_refiner.hpp"
 #include "clickgo/nav/localizer.hpp"
+#include "clickgo/nav/passage_guide.hpp"
 #include "reactive_navigator.hpp"
 
 namespace clickgo::nav {
@@ -43,6 +44,8 @@ struct Controller::Impl {
   FrameStore frames;
   std::optional<agent::LidarScan> scan;
   tracking::PeopleTracker tracker;
+  PassageGuide guide;
+  std::optional<core::Pose2D> guide_via;  // the via point the navigator was sent to
   std::function<void(const NavStatusInfo&)> callback;
   GoalRefiner refiner;
   struct GreyFrame {
@@ -131,6 +134,42 @@ struct Controller::Impl {
     return true;
   }
 
+  /// Passages (passage_guide.hpp): the guide's verdict for this cycle. A command when the
+  /// guide drives itself or gave up, else the navigator is aimed at its via point or the goal.
+  std::optional<VelocityCommand> followGuide(double now, const core::Pose2D& pose, double v,
+                                             double dt,
+                                             const std::vector<Eigen::Vector2d>& obstacles) {
+    const GuideCommand g = guide.update(now, pose, v, dt, obstacles);
+    if (g.progress)
+      best_distance_time_s = now;
+    switch (g.kind) {
+      case GuideCommand::Kind::failed:
+        finish(NavState::failed, g.reason);
+        return VelocityCommand{};
+      case GuideCommand::Kind::drive:
+        if (navigator->active())
+          navigator->cancel();
+        guide_via.reset();
+        detour_active = false;
+        return VelocityCommand{g.v_mps, g.w_radps};
+      case GuideCommand::Kind::via:
+        if (!guide_via || !navigator->active() ||
+            std::hypot(guide_via->x_m - g.via.x_m, guide_via->y_m - g.via.y_m) > 0.03) {
+          detour_active = false;
+          navigator->navigateTo(g.via);
+          guide_via = g.via;
+        }
+        return std::nullopt;
+      case GuideCommand::Kind::none:
+        if (guide_via) {
+          guide_via.reset();
+          navigator->navigateTo(status.goal_odom);
+        }
+        return std::nullopt;
+    }
+    return std::nullopt;
+  }
+
   void endDetour(double now) {
     detour_active = false;
     detour_end_s = now;
@@ -149,6 +188,7 @@ struct Controller::Impl {
         }()),
         approach(limitsFor(robot, config)),
         tracker(config.tracking),
+        guide(robot),
         refiner(rig) {
     if (config.navigator_ini.empty())
       config.navigator_ini = CLICKGO_NAV_DEFAULT_INI;
@@ -211,6 +251,10 @@ struct Controller::Impl {
     last_pose = localizer.pose();
     status.distance_left_m = best_distance_m;
     stale_since_s = -1.0;
+    guide.start(last_pose, status.goal_odom);
+    guide_via.reset();
+    if (scan)
+      guide.onScan(*scan, localizer.poseAt(scan->stamp_s).value_or(last_pose));
     setState(NavState::navigating, "");
     return r;
   }
@@ -218,6 +262,7 @@ struct Controller::Impl {
   void finish(NavState s, const std::string& reason) {
     navigator->cancel();
     refiner.stop();
+    guide.stop();
     has_goal = false;
     setState(s, reason);
   }
@@ -284,7 +329,8 @@ struct Controller::Impl {
     status.goal_odom.y_m = r->goal_odom.y();
     status.goal_refinements = refiner.refinements();
     best_distance_m = std::min(best_distance_m, distanceToGoal());
-    if (phase == Phase::reactive && !detour_active)
+    guide.moveGoal(status.goal_odom);
+    if (phase == Phase::reactive && !detour_active && !guide_via)
       navigator->navigateTo(status.goal_odom);
   }
 
@@ -342,7 +388,7 @@ struct Controller::Impl {
     }
 
     const std::vector<Eigen::Vector2d> obstacles = obstaclesNow(pose);
-    if (phase == Phase::reactive) {
+    if (phase == Phase::reactive && !guide.engaged()) {
       if (dist <= tune.approach_radius_m &&
           approachIsClear(pose, status.goal_odom, robot.footprint_m, obstacles,
                           tune.clearance_margin_m, approach.limits().turn_first_rad)) {
@@ -377,7 +423,11 @@ struct Controller::Impl {
     // reactive method hesitate between both sides: after a short time without progress,
     // commit to the freer side with a temporary via point (a detour).
     navigator->setState(now, pose, v, w);
-    if (detour_active) {
+    if (const auto c = followGuide(now, pose, v, dt, obstacles))
+      return *c;
+    if (guide.stage() != PassageGuide::Stage::free) {
+      // the guide leads (a via point before a door): no detours of our own
+    } else if (detour_active) {
       const double moved = std::hypot(pose.x_m - detour_from.x_m, pose.y_m - detour_from.y_m);
       if (moved > 0.6 || now - detour_start_s > 5.0)
         endDetour(now);
@@ -404,6 +454,8 @@ struct Controller::Impl {
       best_distance_time_s = std::max(best_distance_time_s, now - 6.0);
       return rearIsClear(obstacles) ? VelocityCommand{-0.1, 0.0} : VelocityCommand{};
     }
+    if (s.kind == NavStep::Kind::reached && guide_via)
+      return {};  // at the point before the door: the guide takes over next cycle
     if (s.kind == NavStep::Kind::reached && detour_active) {
       endDetour(now);
       return {};
@@ -447,6 +499,10 @@ void Controller::onScan(const agent::LidarScan& scan) {
   if (impl_->config.track_people) {
     const auto at_scan = impl_->localizer.poseAt(scan.stamp_s);
     impl_->tracker.update(scan, at_scan ? *at_scan : impl_->localizer.pose());
+  }
+  if (impl_->has_goal) {
+    const auto at_scan = impl_->localizer.poseAt(scan.stamp_s);
+    impl_->guide.onScan(scan, at_scan ? *at_scan : impl_->localizer.pose());
   }
   impl_->scan = scan;
 }

@@ -388,7 +388,7 @@ struct Controller::Impl {
     }
 
     const std::vector<Eigen::Vector2d> obstacles = obstaclesNow(pose);
-    if (phase == Phase::reactive && !guide.engaged()) {
+    if (phase == Phase::reactive && guide.stage() != PassageGuide::Stage::backing) {
       if (dist <= tune.approach_radius_m &&
           approachIsClear(pose, status.goal_odom, robot.footprint_m, obstacles,
                           tune.clearance_margin_m, approach.limits().turn_first_rad)) {

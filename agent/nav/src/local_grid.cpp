@@ -77,9 +77,9 @@ void LocalGrid::insertScan(const Eigen::Vector2d& sensor_odom,
     const double len = (e - s).norm();
     if (len > 4000.0)
       continue;
-    // Free the cells along the beam (half-cell steps), short of the end cell.
+    // Free the cells along the beam (one-cell steps), short of the end cell.
     const int ex = static_cast<int>(std::floor(e.x())), ey = static_cast<int>(std::floor(e.y()));
-    const int steps = static_cast<int>(len * 2.0);
+    const int steps = static_cast<int>(std::ceil(len));
     int last = -1;
     for (int k = 0; k < steps; ++k) {
       const Eigen::Vector2d q = s + (e - s) * (static_cast<double>(k) / std::max(1, steps));

@@ -69,8 +69,6 @@ class PassageGuide {
                       const std::vector<Eigen::Vector2d>& obstacles_base);
 
   Stage stage() const { return stage_; }
-  /// True while the guide drives or steers (no detours, no final approach hand-over).
-  bool engaged() const { return stage_ == Stage::traverse || stage_ == Stage::backing; }
   const LocalGrid& grid() const { return grid_; }
   const std::vector<Eigen::Vector2d>& path() const { return path_; }
   std::optional<Passage> passage() const { return passage_; }

@@ -22,7 +22,9 @@ std::string fmt(double v, int decimals = 2) {
   std::ostringstream os;
   os.setf(std::ios::fixed);
   os.precision(decimals);
-  os << v;
+  const double scale = std::pow(10.0, decimals);
+  const double rounded = std::round(v * scale) / scale;
+  os << (rounded == 0.0 ? 0.0 : rounded);  // no "-0.00"
   return os.str();
 }
 
@@ -312,9 +314,10 @@ GuideCommand PassageGuide::recover(double now_s, const core::Pose2D& pose,
       grid_.computeClearance(2.0);
       const auto gap = findNarrowGap(grid_, p, xy(goal_), plan_params_);
       if (gap) {
-        out.reason = "blocked: the opening at " + at(gap->centre_m) + " is " + fmt(gap->width_m) +
-                     " m wide, narrower than the robot needs (" +
-                     fmt(robot_width_m + 2.0 * plan_params_.margin_m) + " m)";
+        out.reason = "blocked: the door at " + at(gap->centre_m) + " is narrower than the robot (" +
+                     fmt(gap->width_m) + " m wide, the robot is " + fmt(robot_width_m) +
+                     " m wide and needs " + fmt(robot_width_m + 2.0 * plan_params_.margin_m) +
+                     " m)";
       } else if (path_.empty()) {
         out.reason = "blocked: no opening found in the wall ahead";
       } else {

@@ -258,7 +258,9 @@ TEST(Ros2Camera, DecodesCompressedJpegAndPng) {
     f = camera.takeFrame();
     return f.has_value();
   }));
-  EXPECT_EQ(f->frame_id, 1u);
+  // The loop writes until a frame comes out: the decoder thread may have received (and
+  // numbered) a few copies before the first one was taken.
+  EXPECT_GE(f->frame_id, 1u);
   EXPECT_NEAR(f->stamp_s, 1700000002.0, 1e-6);
   ASSERT_EQ(f->bgr.cols, 64);
   ASSERT_EQ(f->bgr.rows, 48);

@@ -286,11 +286,14 @@ GovernedCommand VelocityGovernor::govern(double v_mps, double w_radps, double no
         best_v = vc;
       }
     }
-    if (!found && std::abs(v) > 1e-9) {
-      // Driven, and even standing still is in someone's way: back off if that is clearer.
+    if (!found) {
+      // Nothing keeps clear, not even standing still: someone walks at the robot. Back off
+      // if that keeps clear all the way; else stand still, so that the robot is not what
+      // moves into anyone.
+      best_v = 0.0;
       const double back = -config_.back_off_mps;
-      const double back_hit = personHitTime(back, 0.0);
-      if (back_hit > best_hit && freeDistance(back, 0.0, 0.3) > 0.3) {
+      if (std::abs(v) > 1e-9 && !std::isfinite(personHitTime(back, 0.0)) &&
+          freeDistance(back, 0.0, 0.3) > 0.3) {
         best_v = back;
       }
     }

@@ -74,8 +74,10 @@ class VelocityGovernor {
   /// command is checked against where they will be over people_horizon_s: the robot
   /// following the command must keep people_margin_m from every person at every moment.
   /// The fastest of the command, 3/4, 1/2 and 1/4 of it, or a stop, that does is taken;
-  /// when even standing still would be in a person's way, backing off slowly (if the way
-  /// behind is clear). Replaces the last set.
+  /// when even standing still would be in a person's way, backing off slowly if that keeps
+  /// clear all the way (and the lidar sees the way behind free), else standing still: the
+  /// robot is never what moves into a person it could have kept clear of. Replaces the last
+  /// set.
   void setPeople(std::vector<MovingDisc> people);
   void clearObstacles();
 

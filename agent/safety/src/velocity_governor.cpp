@@ -177,9 +177,11 @@ double VelocityGovernor::freeDistance(double v_mps, double w_radps, double look_
   return kInf;
 }
 
-double VelocityGovernor::personHitTime(double v_mps, double w_radps) const {
+double VelocityGovernor::personHitTime(double v_mps, double w_radps, double horizon_s) const {
   constexpr double kStep_s = 0.05;
-  for (double t = 0.0; t <= config_.people_horizon_s + 1e-9; t += kStep_s) {
+  if (horizon_s < 0.0)
+    horizon_s = config_.people_horizon_s;
+  for (double t = 0.0; t <= horizon_s + 1e-9; t += kStep_s) {
     const core::Pose2D inv = core::inverse(arcPose(v_mps, w_radps, t));
     for (const MovingDisc& d : people_) {
       const Eigen::Vector2d c = core::transformPoint(inv, d.position_m + d.velocity_mps * t);
@@ -267,7 +269,16 @@ GovernedCommand VelocityGovernor::govern(double v_mps, double w_radps, double no
     }
   }
   // 2b. People: keep out of where they will be (same curvature, slower, stopped, or back).
-  if (!people_.empty() && !std::isfinite(personHitTime(v, w))) {
+  // Someone against the robot already (within the margin now): hold still until they step
+  // away; any move would be one into them, or one they follow into.
+  if (!people_.empty() && personHitTime(0.0, 0.0, 0.0) == 0.0) {
+    if (v != 0.0 || w != 0.0) {
+      v = 0.0;
+      w = 0.0;
+      out.yielding = true;
+      raise(Limit::obstacle);
+    }
+  } else if (!people_.empty() && !std::isfinite(personHitTime(v, w))) {
     // The command keeps clear.
   } else if (!people_.empty()) {
     const double curvature = std::abs(v) > 1e-9 ? w / v : 0.0;
@@ -300,6 +311,7 @@ GovernedCommand VelocityGovernor::govern(double v_mps, double w_radps, double no
     if (best_v != v) {
       w = std::abs(v) > 1e-9 ? curvature * best_v : w;
       v = best_v;
+      out.yielding = true;
       raise(v == 0.0 ? Limit::obstacle : Limit::slow_zone);
     }
   }

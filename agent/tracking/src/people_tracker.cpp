@@ -208,6 +208,8 @@ void PeopleTracker::update(const agent::LidarScan& scan, const core::Pose2D& rob
     } else {
       tr.moving = tr.hits >= config_.confirm_scans && v > config_.moving_speed_mps && travelled;
     }
+    if (tr.moving)
+      tr.last_moving_s = t;
   }
   // Tracks not seen for too long go; unmatched clusters start tracks.
   std::vector<Track> kept;
@@ -274,7 +276,7 @@ std::vector<PeopleTracker::Predicted> PeopleTracker::predicted(const core::Pose2
   const core::Pose2D to_base = core::inverse(robot_odom_now);
   const double c = std::cos(to_base.yaw_rad), s = std::sin(to_base.yaw_rad);
   for (const Track& tr : tracks_) {
-    if (!tr.moving)
+    if (!tr.moving && now_s - tr.last_moving_s > config_.recent_moving_s)
       continue;
     const double since_s = std::max(0.0, now_s - tr.last_seen_s);
     Predicted p;

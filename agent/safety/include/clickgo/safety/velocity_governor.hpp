@@ -58,6 +58,7 @@ struct GovernedCommand {
   double w_radps = 0.0;
   Limit limit = Limit::none;     ///< the strongest limit applied
   double free_distance_m = 0.0;  ///< free travel along the arc (inf when nothing in reach)
+  bool yielding = false;         ///< changed to keep out of a person's way
 };
 
 /// @brief The velocity governor. Not thread-safe; call from the control thread.
@@ -76,8 +77,9 @@ class VelocityGovernor {
   /// The fastest of the command, 3/4, 1/2 and 1/4 of it, or a stop, that does is taken;
   /// when even standing still would be in a person's way, backing off slowly if that keeps
   /// clear all the way (and the lidar sees the way behind free), else standing still: the
-  /// robot is never what moves into a person it could have kept clear of. Replaces the last
-  /// set.
+  /// robot is never what moves into a person it could have kept clear of. With someone
+  /// within people_margin_m already (against the robot), it holds still until they step
+  /// away. Replaces the last set.
   void setPeople(std::vector<MovingDisc> people);
   void clearObstacles();
 
@@ -93,7 +95,8 @@ class VelocityGovernor {
   double freeDistance(double v_mps, double w_radps, double look_ahead_m) const;
   /// @brief When (seconds from now) following (v, w) first comes within people_margin_m of a
   /// person, within people_horizon_s; infinity if never.
-  double personHitTime(double v_mps, double w_radps) const;
+  /// horizon_s < 0: people_horizon_s.
+  double personHitTime(double v_mps, double w_radps, double horizon_s = -1.0) const;
   /// @brief True if rotating in place by up to angle_rad (signed) makes the footprint hit.
   bool rotationBlocked(double angle_rad) const;
 

@@ -61,8 +61,11 @@ struct TrackerConfig {
   double max_static_fraction = 0.5;
   double person_radius_m = 0.25;  ///< smallest disc a moving track is predicted as
   double horizon_s = 1.5;         ///< how far ahead a moving track is predicted
-  double horizon_step_s = 0.1;    ///< spacing of the predicted discs
-  int disc_points = 12;           ///< points on each predicted disc's rim
+  /// A track that was moving this recently still counts as a person for predicted() (at its
+  /// current velocity): someone who stopped, or who stands pressed against the robot.
+  double recent_moving_s = 3.0;
+  double horizon_step_s = 0.1;  ///< spacing of the predicted discs
+  int disc_points = 12;         ///< points on each predicted disc's rim
 };
 
 struct Track {
@@ -75,6 +78,7 @@ struct Track {
   double last_seen_s = 0.0;
   int hits = 0;  ///< scans it was seen in
   bool moving = false;
+  double last_moving_s = -1e9;  ///< when it was last moving
 };
 
 class PeopleTracker {
@@ -93,8 +97,9 @@ class PeopleTracker {
   /// predicted discs from now_s to now_s + horizon_s; empty when nobody moves.
   std::vector<Eigen::Vector2d> predictedPoints(const core::Pose2D& robot_odom_now,
                                                double now_s) const;
-  /// @brief Every moving track now (extrapolated to now_s), in the robot base frame at
-  /// robot_odom_now: position, velocity, radius (at least person_radius_m).
+  /// @brief Every track moving now or within recent_moving_s (extrapolated to now_s), in
+  /// the robot base frame at robot_odom_now: position, velocity, radius (at least
+  /// person_radius_m).
   struct Predicted {
     Eigen::Vector2d position_m;
     Eigen::Vector2d velocity_mps;

@@ -163,6 +163,29 @@ TEST(FindPassage, CentreAxisAndWidthOfAnAngledDoor) {
   EXPECT_FALSE(findPassage(open, straight, 0.65, 4.0).has_value());
 }
 
+TEST(FindPassage, TheDoorIsFoundWhenTheNarrowStretchBeginsBesideOneWall) {
+  // The robot drives along a wall (0.3 m to its left, nothing on its right) towards a 0.9 m
+  // door: one narrow stretch from the start into the door, narrowest beside the wall.
+  LocalGrid g = room(0.9, 0.0);
+  wall(g, {-1.0, 0.3}, {0.8, 0.3});
+  g.computeClearance();
+  std::vector<Eigen::Vector2d> path;
+  for (double x = 0.0; x <= 3.0; x += 0.05)
+    path.emplace_back(x, 0.0);
+  ASSERT_LT(g.clearanceAt({0.5, 0.0}), g.clearanceAt({1.5, 0.0}));
+  for (double x = 0.0; x <= 1.5; x += 0.05)
+    ASSERT_LT(g.clearanceAt({x, 0.0}), 0.65) << "one stretch from the start into the door";
+  // Its narrowest point (beside the wall, nothing on the right) is no passage; the two-sided
+  // constriction further on is: between the wall's end and the door's right jamb.
+  const auto p = findPassage(g, path, 0.65, 4.0);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_GT(p->centre_m.x(), 0.9);
+  EXPECT_LT(p->centre_m.x(), 1.6);
+  EXPECT_GT(p->width_m, 0.5);
+  EXPECT_LT(p->width_m, 1.0);
+  EXPECT_GT(p->axis.x(), 0.5) << "across it the way the path goes";
+}
+
 TEST(FindPassage, AWallOnOneSideOnlyIsNoPassage) {
   LocalGrid g;
   g.reset({-1.0, -2.5}, {5.0, 2.5}, 0.05);

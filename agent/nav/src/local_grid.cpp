@@ -1,9 +1,9 @@
-#include "clickgo/nav/local_grid.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <queue>
+
+#include "clickgo/nav/local_grid.hpp"
 
 namespace clickgo::nav {
 
@@ -300,24 +300,28 @@ std::optional<Passage> findPassage(const LocalGrid& grid, const std::vector<Eige
       ++i;
       continue;
     }
-    // A narrow stretch: its narrowest point.
-    std::size_t best = i;
-    double best_along = along, a = along;
+    // A narrow stretch: its narrowest point with obstacles on both sides. A stretch can begin
+    // beside one wall only (the robot next to the wall, before an angled door) and lead into
+    // the door: its narrowest point beside that wall is no passage, the door further on is.
+    std::vector<std::pair<std::size_t, double>> stretch;  // index, path length to it
     std::size_t j = i;
+    double a = along;
     while (j + 1 < path.size() && grid.clearanceAt(path[j]) < narrow_m) {
-      if (grid.clearanceAt(path[j]) < grid.clearanceAt(path[best])) {
-        best = j;
-        best_along = a;
-      }
+      stretch.emplace_back(j, a);
       ++j;
       a += (path[j] - path[j - 1]).norm();
     }
-    const Eigen::Vector2d p = path[best];
-    const double c = grid.clearanceAt(p);
+    std::stable_sort(stretch.begin(), stretch.end(), [&](const auto& l, const auto& r) {
+      return grid.clearanceAt(path[l.first]) < grid.clearanceAt(path[r.first]);
+    });
     const double res = grid.resolution();
-    const auto o1 = grid.nearestOccupied(p, c + 2.0 * res, Eigen::Vector2d::Zero());
-    const auto o2 = o1 ? grid.nearestOccupied(p, narrow_m + 2.0 * res, *o1 - p) : std::nullopt;
-    if (o1 && o2) {
+    for (const auto& [best, best_along] : stretch) {
+      const Eigen::Vector2d p = path[best];
+      const double c = grid.clearanceAt(p);
+      const auto o1 = grid.nearestOccupied(p, c + 2.0 * res, Eigen::Vector2d::Zero());
+      const auto o2 = o1 ? grid.nearestOccupied(p, narrow_m + 2.0 * res, *o1 - p) : std::nullopt;
+      if (!o1 || !o2)
+        continue;
       Passage out;
       out.centre_m = 0.5 * (*o1 + *o2);
       const Eigen::Vector2d u = (*o2 - *o1).normalized();

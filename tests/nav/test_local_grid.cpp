@@ -84,6 +84,32 @@ TEST(LocalGrid, ScansMarkTheirEndsAndFreeTheWayAgain) {
   EXPECT_TRUE(g.occupiedAt({2.8, 0.0}));
 }
 
+TEST(LocalGrid, BeamsOnAPersonClearTheWayAndLeaveNoWall) {
+  LocalGrid g;
+  g.reset({-1.0, -1.0}, {3.0, 1.0}, 0.05);
+  // A person stood at x = 2 (before the tracker knew): its front is a short wall.
+  std::vector<Eigen::Vector2d> person;
+  for (double y = -0.2; y <= 0.2; y += 0.02)
+    person.emplace_back(2.0, y);
+  for (int k = 0; k < 3; ++k)
+    g.insertScan({0.0, 0.0}, person);
+  ASSERT_TRUE(g.occupiedAt({2.0, 0.0}));
+  // Now flagged as a person (it moves): the same beams free its cells and mark nothing,
+  // the unflagged ones still hit.
+  std::vector<Eigen::Vector2d> pts = person;
+  std::vector<bool> flags(pts.size(), true);
+  pts.emplace_back(1.0, 0.8);  // a wall point, not flagged
+  flags.push_back(false);
+  g.insertScan({0.0, 0.0}, pts, flags);
+  EXPECT_FALSE(g.occupiedAt({2.0, 0.0}));
+  EXPECT_FALSE(g.occupiedAt({2.0, 0.1}));
+  EXPECT_FALSE(g.occupiedAt({1.5, 0.0}));
+  EXPECT_TRUE(g.occupiedAt({1.0, 0.8}));
+  // Flags of the wrong length are ignored (every beam marks its end).
+  g.insertScan({0.0, 0.0}, person, std::vector<bool>(3, true));
+  EXPECT_TRUE(g.occupiedAt({2.0, 0.0}));
+}
+
 TEST(PlanPath, GoesThroughAnOffsetDoorAndKeepsToItsMiddle) {
   const LocalGrid g = room(0.7, 0.45);
   const auto path = planPath(g, {0.0, 0.0}, {3.0, 0.0}, {});

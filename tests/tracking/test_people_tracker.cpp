@@ -178,3 +178,63 @@ TEST(PeopleTracker, BadInputIsIgnored) {
     EXPECT_LE(tracker.tracks().size(), 360u);
   }
 }
+
+TEST(PeopleTracker, PersonBeamsAreTheBeamsOfAMovingOrRecentlyMovingPerson) {
+  PeopleTracker tracker;
+  std::mt19937 rng(11);
+  const core::Pose2D robot{0.0, 0.0, 0.0};
+  Scene scene = corridor();
+  scene.circles = {{{3.5, 0.8}, 0.2}};  // a chair: tracked, never moving
+  // A person walks from (2, -1.2) to (2, 0) in 1.5 s, then stands in the middle for 4 s.
+  Eigen::Vector2d person(2.0, -1.2);
+  auto beamsOn = [&](const std::vector<bool>& flags, const agent::LidarScan& scan,
+                     const Eigen::Vector2d& c) {
+    int on = 0, off = 0;
+    for (std::size_t i = 0; i < flags.size(); ++i) {
+      if (!flags[i])
+        continue;
+      const double a = scan.angle_rad(i), r = scan.ranges_m[i];
+      const Eigen::Vector2d p(r * std::cos(a), r * std::sin(a));
+      ((p - c).norm() < 0.35 ? on : off)++;
+    }
+    return std::pair<int, int>(on, off);
+  };
+  double t = 0.0;
+  agent::LidarScan scan;
+  for (int k = 0; k <= 15; ++k, t += 0.1) {
+    scene.circles.resize(1);
+    scene.circles.push_back({person + Eigen::Vector2d(0.0, 0.08 * k), 0.22});
+    scan = castScan(scene, robot, t, rng);
+    tracker.update(scan, robot);
+  }
+  person = scene.circles.back().centre;
+  std::vector<bool> flags = tracker.personBeams(scan.stamp_s);
+  ASSERT_EQ(flags.size(), scan.ranges_m.size());
+  auto [on, off] = beamsOn(flags, scan, person);
+  EXPECT_GE(on, 5) << "the person's returns (about 12 beams at 2 m)";
+  EXPECT_EQ(off, 0) << "neither the chair nor the walls";
+  EXPECT_TRUE(tracker.personBeams(scan.stamp_s - 0.1).empty()) << "only the last scan";
+  // Standing still: still a person for recent_moving_s, then part of the scene again.
+  bool flagged_at_2s = false, flagged_at_4s = true;
+  for (const double t_end = t + 4.0; t < t_end; t += 0.1) {
+    scan = castScan(scene, robot, t, rng);
+    tracker.update(scan, robot);
+    flags = tracker.personBeams(scan.stamp_s);
+    const bool flagged = !flags.empty() && beamsOn(flags, scan, person).first > 0;
+    if (std::abs(t - (t_end - 2.0)) < 0.05)
+      flagged_at_2s = flagged;
+    flagged_at_4s = flagged;
+  }
+  EXPECT_TRUE(flagged_at_2s) << "stopped 2 s ago";
+  EXPECT_FALSE(flagged_at_4s) << "stopped 4 s ago (recent_moving_s = 3 s)";
+}
+
+TEST(PeopleTracker, PersonBeamsOfBadInputAreEmpty) {
+  PeopleTracker tracker;
+  EXPECT_TRUE(tracker.personBeams(0.0).empty());
+  EXPECT_TRUE(tracker.personBeams(std::numeric_limits<double>::quiet_NaN()).empty());
+  agent::LidarScan bad;
+  bad.stamp_s = 1.0;
+  tracker.update(bad, {0.0, 0.0, 0.0});  // no beams
+  EXPECT_TRUE(tracker.personBeams(1.0).empty());
+}

@@ -502,7 +502,9 @@ void Controller::onScan(const agent::LidarScan& scan) {
   }
   if (impl_->has_goal) {
     const auto at_scan = impl_->localizer.poseAt(scan.stamp_s);
-    impl_->guide.onScan(scan, at_scan ? *at_scan : impl_->localizer.pose());
+    const std::vector<bool> person_beams =
+        impl_->config.track_people ? impl_->tracker.personBeams(scan.stamp_s) : std::vector<bool>{};
+    impl_->guide.onScan(scan, at_scan ? *at_scan : impl_->localizer.pose(), person_beams);
   }
   impl_->scan = scan;
 }

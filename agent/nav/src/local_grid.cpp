@@ -1,9 +1,9 @@
+#include "clickgo/nav/local_grid.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <queue>
-
-#include "clickgo/nav/local_grid.hpp"
 
 namespace clickgo::nav {
 
@@ -66,36 +66,45 @@ Eigen::Vector2d LocalGrid::centre(int ix, int iy) const {
 }
 
 void LocalGrid::insertScan(const Eigen::Vector2d& sensor_odom,
-                           const std::vector<Eigen::Vector2d>& points) {
+                           const std::vector<Eigen::Vector2d>& points,
+                           const std::vector<bool>& clear_only) {
   if (empty() || !finite(sensor_odom))
     return;
+  const bool flags = clear_only.size() == points.size();
   const Eigen::Vector2d s = (sensor_odom - origin_m_) / resolution_m_;
-  for (const Eigen::Vector2d& p : points) {
+  for (std::size_t pi = 0; pi < points.size(); ++pi) {
+    const Eigen::Vector2d& p = points[pi];
     if (!finite(p))
       continue;
-    const Eigen::Vector2d e = (p - origin_m_) / resolution_m_;
-    const double len = (e - s).norm();
+    const bool person = flags && clear_only[pi];
+    Eigen::Vector2d e = (p - origin_m_) / resolution_m_;
+    double len = (e - s).norm();
     if (len > 4000.0)
       continue;
-    // Free the cells along the beam (one-cell steps), short of the end cell.
+    if (person && len > 1e-6) {  // on through the end: the person's body, seen before
+      e = s + (e - s) * ((len + kClearPast + 0.5) / len);
+      len += kClearPast + 0.5;
+    }
+    // Free the cells along the beam (one-cell steps), short of the end cell (a person's beam:
+    // to its end).
     const int ex = static_cast<int>(std::floor(e.x())), ey = static_cast<int>(std::floor(e.y()));
     const int steps = static_cast<int>(std::ceil(len));
     int last = -1;
-    for (int k = 0; k < steps; ++k) {
+    for (int k = 0; k <= steps; ++k) {
       const Eigen::Vector2d q = s + (e - s) * (static_cast<double>(k) / std::max(1, steps));
       const int ix = static_cast<int>(std::floor(q.x())), iy = static_cast<int>(std::floor(q.y()));
       if (ix < 0 || iy < 0 || ix >= width_ || iy >= height_)
         continue;
-      if (std::abs(ix - ex) <= 1 && std::abs(iy - ey) <= 1)
+      if (!person && (k == steps || (std::abs(ix - ex) <= 1 && std::abs(iy - ey) <= 1)))
         break;
       const int i = index(ix, iy);
       if (i == last)
         continue;
       last = i;
       auto& c = score_[static_cast<std::size_t>(i)];
-      c = static_cast<std::int8_t>(std::max<int>(kMin, c - kMiss));
+      c = static_cast<std::int8_t>(person ? std::min<int>(c, 0) : std::max<int>(kMin, c - kMiss));
     }
-    if (ex >= 0 && ey >= 0 && ex < width_ && ey < height_) {
+    if (!person && ex >= 0 && ey >= 0 && ex < width_ && ey < height_) {
       auto& c = score_[static_cast<std::size_t>(index(ex, ey))];
       c = static_cast<std::int8_t>(std::min<int>(kMax, c + kHit));
     }

@@ -78,14 +78,26 @@ void PassageGuide::moveGoal(const core::Pose2D& goal) {
   need_plan_ = true;
 }
 
-void PassageGuide::onScan(const agent::LidarScan& scan, const core::Pose2D& scan_pose) {
+void PassageGuide::onScan(const agent::LidarScan& scan, const core::Pose2D& scan_pose,
+                          const std::vector<bool>& person_beams) {
   if (stage_ == Stage::inactive || grid_.empty())
     return;
-  std::vector<Eigen::Vector2d> pts = agent::scanPointsInBase(scan);
-  for (auto& p : pts)
-    p = core::transformPoint(scan_pose, p);
+  // The returns in the odometry frame, each with its beam's person flag.
   const core::Pose2D sensor = core::compose(scan_pose, scan.sensor_pose);
-  grid_.insertScan(xy(sensor), pts);
+  const bool flags = person_beams.size() == scan.ranges_m.size();
+  std::vector<Eigen::Vector2d> pts;
+  std::vector<bool> clear_only;
+  pts.reserve(scan.ranges_m.size());
+  for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
+    if (!scan.isReturn(i))
+      continue;
+    const double r = scan.ranges_m[i];
+    const double a = scan.angle_rad(i);
+    pts.push_back(core::transformPoint(sensor, {r * std::cos(a), r * std::sin(a)}));
+    if (flags)
+      clear_only.push_back(person_beams[i]);
+  }
+  grid_.insertScan(xy(sensor), pts, clear_only);
 }
 
 void PassageGuide::plan(double now_s, const Eigen::Vector2d& p) {

@@ -37,6 +37,7 @@ void PeopleTracker::reset() {
   tracks_.clear();
   cells_.clear();
   last_stamp_s_ = -1.0;
+  last_beam_count_ = 0;
 }
 
 std::vector<PeopleTracker::Cluster> PeopleTracker::clusters(
@@ -112,7 +113,8 @@ std::vector<PeopleTracker::Cluster> PeopleTracker::clusters(
     for (const auto& h : g)
       on_static += isStatic(h.p, scan.stamp_s) ? 1 : 0;
     out.push_back({0.5 * (lo + hi), 0.5 * width,
-                   static_cast<double>(on_static) / static_cast<double>(g.size())});
+                   static_cast<double>(on_static) / static_cast<double>(g.size()), g.front().beam,
+                   g.back().beam});
   }
   points_odom->clear();
   for (const Hit& h : hits)
@@ -160,6 +162,7 @@ void PeopleTracker::update(const agent::LidarScan& scan, const core::Pose2D& rob
   if (last_stamp_s_ >= 0.0 && t <= last_stamp_s_)
     return;  // old or repeated scan
   last_stamp_s_ = t;
+  last_beam_count_ = scan.ranges_m.size();
   std::vector<Eigen::Vector2d> points_odom;
   const std::vector<Cluster> found = clusters(scan, robot_odom, &points_odom);
   remember(points_odom, t);
@@ -198,6 +201,8 @@ void PeopleTracker::update(const agent::LidarScan& scan, const core::Pose2D& rob
       tr.velocity_mps *= config_.max_speed_mps / speed;
     tr.radius_m = 0.7 * tr.radius_m + 0.3 * found[ci].radius_m;
     tr.last_seen_s = t;
+    tr.first_beam = found[ci].first_beam;
+    tr.last_beam = found[ci].last_beam;
     ++tr.hits;
     const double v = tr.velocity_mps.norm();
     const bool travelled = (tr.position_m - tr.first_position_m).norm() >= config_.min_travel_m;
@@ -208,6 +213,8 @@ void PeopleTracker::update(const agent::LidarScan& scan, const core::Pose2D& rob
     } else {
       tr.moving = tr.hits >= config_.confirm_scans && v > config_.moving_speed_mps && travelled;
     }
+    if (tr.moving)
+      tr.last_moving_s = t;
   }
   // Tracks not seen for too long go; unmatched clusters start tracks.
   std::vector<Track> kept;
@@ -224,6 +231,8 @@ void PeopleTracker::update(const agent::LidarScan& scan, const core::Pose2D& rob
     tr.position_m = tr.first_position_m = found[ci].centre_m;
     tr.radius_m = found[ci].radius_m;
     tr.first_seen_s = tr.last_seen_s = t;
+    tr.first_beam = found[ci].first_beam;
+    tr.last_beam = found[ci].last_beam;
     tr.hits = 1;
     kept.push_back(tr);
   }
@@ -235,6 +244,31 @@ std::vector<Track> PeopleTracker::movingTracks() const {
   for (const Track& tr : tracks_) {
     if (tr.moving)
       out.push_back(tr);
+  }
+  return out;
+}
+
+std::vector<bool> PeopleTracker::personBeams(double stamp_s) const {
+  std::vector<bool> out;
+  if (!std::isfinite(stamp_s) || last_stamp_s_ < 0.0 || stamp_s != last_stamp_s_ ||
+      last_beam_count_ == 0) {
+    return out;
+  }
+  const std::size_t n = last_beam_count_;
+  for (const Track& tr : tracks_) {
+    if (tr.last_seen_s != stamp_s || tr.last_moving_s < 0.0 ||
+        stamp_s - tr.last_moving_s > config_.recent_moving_s || tr.first_beam >= n ||
+        tr.last_beam >= n) {
+      continue;
+    }
+    if (out.empty())
+      out.assign(n, false);
+    // In scan order from first to last beam; across the end of a full circle when first > last.
+    for (std::size_t i = tr.first_beam, k = 0; k < n; ++k, i = (i + 1) % n) {
+      out[i] = true;
+      if (i == tr.last_beam)
+        break;
+    }
   }
   return out;
 }

@@ -29,8 +29,11 @@ class LocalGrid {
 
   /// One scan: beams from `sensor_odom` to each point (odometry frame) free the cells on the
   /// way, the end cells are hit. Non-finite points are skipped; points outside the grid only
-  /// free the cells inside it.
-  void insertScan(const Eigen::Vector2d& sensor_odom, const std::vector<Eigen::Vector2d>& points);
+  /// free the cells inside it. `clear_only` (empty, or one flag per point): a flagged beam ends
+  /// on something that moves (a person): it frees its cells up to and a little past its end
+  /// (kClearPast cells, the person's body seen before) and marks nothing.
+  void insertScan(const Eigen::Vector2d& sensor_odom, const std::vector<Eigen::Vector2d>& points,
+                  const std::vector<bool>& clear_only = {});
   /// Marks the cells within radius_m of a point as occupied (tests, known obstacles).
   void markOccupied(const Eigen::Vector2d& p, double radius_m = 0.0);
   bool occupiedAt(const Eigen::Vector2d& p) const;
@@ -58,6 +61,7 @@ class LocalGrid {
   float penalty(int i) const { return penalty_[static_cast<std::size_t>(i)]; }
 
   static constexpr int kMaxCells = 90000;
+  static constexpr int kClearPast = 2;  ///< cells freed past the end of a clear_only beam
 
  private:
   static constexpr std::int8_t kHit = 4, kMiss = 1, kMax = 12, kMin = -4, kOccupied = 3;

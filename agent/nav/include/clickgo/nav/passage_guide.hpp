@@ -62,8 +62,11 @@ class PassageGuide {
   void stop();
   /// The goal moved (refinement): the same grid, planned again.
   void moveGoal(const core::Pose2D& goal);
-  /// A scan taken at `scan_pose` (odometry frame).
-  void onScan(const agent::LidarScan& scan, const core::Pose2D& scan_pose);
+  /// A scan taken at `scan_pose` (odometry frame). `person_beams` (empty, or one flag per
+  /// beam of the scan): beams that end on a person (PeopleTracker::personBeams) only clear the
+  /// grid, so a person in a doorway is not a wall in the search.
+  void onScan(const agent::LidarScan& scan, const core::Pose2D& scan_pose,
+              const std::vector<bool>& person_beams = {});
   /// One control cycle. `obstacles_base`: the latest scan's points in the base frame now.
   GuideCommand update(double now_s, const core::Pose2D& pose, double v_mps, double dt_s,
                       const std::vector<Eigen::Vector2d>& obstacles_base);

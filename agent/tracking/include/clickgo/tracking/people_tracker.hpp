@@ -27,6 +27,7 @@
 /// input (non-finite scans or poses are ignored).
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
@@ -63,6 +64,9 @@ struct TrackerConfig {
   double horizon_s = 1.5;         ///< how far ahead a moving track is predicted
   double horizon_step_s = 0.1;    ///< spacing of the predicted discs
   int disc_points = 12;           ///< points on each predicted disc's rim
+  /// personBeams(): a track that stopped moving less than this long ago still counts (a
+  /// person who stops in a doorway is still a person, not a wall, for a while).
+  double recent_moving_s = 3.0;
 };
 
 struct Track {
@@ -75,6 +79,10 @@ struct Track {
   double last_seen_s = 0.0;
   int hits = 0;  ///< scans it was seen in
   bool moving = false;
+  double last_moving_s = -1.0;  ///< last scan stamp at which it was moving (-1: never)
+  /// Beams of its cluster in the last scan it was seen in (first to last, in scan order; a
+  /// cluster across the end of a full-circle scan has first_beam > last_beam).
+  std::size_t first_beam = 0, last_beam = 0;
 };
 
 class PeopleTracker {
@@ -101,6 +109,12 @@ class PeopleTracker {
     double radius_m = 0.0;
   };
   std::vector<Predicted> predicted(const core::Pose2D& robot_odom_now, double now_s) const;
+  /// @brief Which beams of the last scan given to update() (stamped `stamp_s`) hit a person:
+  /// the clusters of tracks that are moving or were moving within recent_moving_s. One flag
+  /// per beam of that scan; empty when `stamp_s` is not that scan's stamp (or nobody moves).
+  /// An occupancy grid can clear along these beams without marking their ends, so that a
+  /// person in a doorway is not taken for a wall.
+  std::vector<bool> personBeams(double stamp_s) const;
   const TrackerConfig& config() const { return config_; }
 
  private:
@@ -108,6 +122,7 @@ class PeopleTracker {
     Eigen::Vector2d centre_m;
     double radius_m = 0.0;
     double static_fraction = 0.0;  ///< of its returns on cells that have been occupied a while
+    std::size_t first_beam = 0, last_beam = 0;
   };
   struct Cell {
     double first_s = -1.0;  ///< start of the current stay (returns at most static_gap_s apart)
@@ -124,6 +139,7 @@ class PeopleTracker {
   std::unordered_map<std::int64_t, Cell> cells_;  ///< odometry-frame cells with returns
   std::uint32_t next_id_ = 1;
   double last_stamp_s_ = -1.0;
+  std::size_t last_beam_count_ = 0;  ///< beams of the last scan
 };
 
 }  // namespace clickgo::tracking

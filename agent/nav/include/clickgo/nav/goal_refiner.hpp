@@ -15,7 +15,10 @@
 
 namespace clickgo::nav {
 
-/// @brief Tuning of the goal refiner.
+/// @brief Tuning of the goal refiner. min_score: two views of the same floor correlate at 0.93
+/// and more under realistic noise; every weaker peak in the doors suites (0.6 to 0.91) moved the
+/// goal the wrong way, by up to 12 cm: part of the window was not the same floor in both views
+/// (a door jamb or wall seen from another side). No refinement is better than a biased one.
 struct RefinerConfig {
   double min_click_distance_m = 2.5;   ///< engage only for clicks at least this far
   double template_size_m = 1.2;        ///< square template around the goal
@@ -24,7 +27,7 @@ struct RefinerConfig {
   double start_distance_m = 3.5;       ///< first refinement at or below this distance
   double stop_distance_m = 1.3;        ///< no refinement below this distance
   double step_m = 0.5;                 ///< refine each time the distance dropped by this
-  double min_score = 0.6;              ///< NCC peak
+  double min_score = 0.92;             ///< NCC peak (why so high: above)
   double min_peak_gap = 0.08;          ///< peak minus the best score away from it
   double exclusion_m = 0.08;           ///< "away": farther than this from the peak
   double max_shift_m = 0.3;            ///< the goal moves at most this far from the click

@@ -84,6 +84,32 @@ TEST(LocalGrid, ScansMarkTheirEndsAndFreeTheWayAgain) {
   EXPECT_TRUE(g.occupiedAt({2.8, 0.0}));
 }
 
+TEST(LocalGrid, BeamsOnAPersonClearTheWayAndLeaveNoWall) {
+  LocalGrid g;
+  g.reset({-1.0, -1.0}, {3.0, 1.0}, 0.05);
+  // A person stood at x = 2 (before the tracker knew): its front is a short wall.
+  std::vector<Eigen::Vector2d> person;
+  for (double y = -0.2; y <= 0.2; y += 0.02)
+    person.emplace_back(2.0, y);
+  for (int k = 0; k < 3; ++k)
+    g.insertScan({0.0, 0.0}, person);
+  ASSERT_TRUE(g.occupiedAt({2.0, 0.0}));
+  // Now flagged as a person (it moves): the same beams free its cells and mark nothing,
+  // the unflagged ones still hit.
+  std::vector<Eigen::Vector2d> pts = person;
+  std::vector<bool> flags(pts.size(), true);
+  pts.emplace_back(1.0, 0.8);  // a wall point, not flagged
+  flags.push_back(false);
+  g.insertScan({0.0, 0.0}, pts, flags);
+  EXPECT_FALSE(g.occupiedAt({2.0, 0.0}));
+  EXPECT_FALSE(g.occupiedAt({2.0, 0.1}));
+  EXPECT_FALSE(g.occupiedAt({1.5, 0.0}));
+  EXPECT_TRUE(g.occupiedAt({1.0, 0.8}));
+  // Flags of the wrong length are ignored (every beam marks its end).
+  g.insertScan({0.0, 0.0}, person, std::vector<bool>(3, true));
+  EXPECT_TRUE(g.occupiedAt({2.0, 0.0}));
+}
+
 TEST(PlanPath, GoesThroughAnOffsetDoorAndKeepsToItsMiddle) {
   const LocalGrid g = room(0.7, 0.45);
   const auto path = planPath(g, {0.0, 0.0}, {3.0, 0.0}, {});
@@ -161,6 +187,29 @@ TEST(FindPassage, CentreAxisAndWidthOfAnAngledDoor) {
   ASSERT_FALSE(straight.empty());
   EXPECT_NEAR(pathLength(straight), 3.0, 0.05);
   EXPECT_FALSE(findPassage(open, straight, 0.65, 4.0).has_value());
+}
+
+TEST(FindPassage, TheDoorIsFoundWhenTheNarrowStretchBeginsBesideOneWall) {
+  // The robot drives along a wall (0.3 m to its left, nothing on its right) towards a 0.9 m
+  // door: one narrow stretch from the start into the door, narrowest beside the wall.
+  LocalGrid g = room(0.9, 0.0);
+  wall(g, {-1.0, 0.3}, {0.8, 0.3});
+  g.computeClearance();
+  std::vector<Eigen::Vector2d> path;
+  for (double x = 0.0; x <= 3.0; x += 0.05)
+    path.emplace_back(x, 0.0);
+  ASSERT_LT(g.clearanceAt({0.5, 0.0}), g.clearanceAt({1.5, 0.0}));
+  for (double x = 0.0; x <= 1.5; x += 0.05)
+    ASSERT_LT(g.clearanceAt({x, 0.0}), 0.65) << "one stretch from the start into the door";
+  // Its narrowest point (beside the wall, nothing on the right) is no passage; the two-sided
+  // constriction further on is: between the wall's end and the door's right jamb.
+  const auto p = findPassage(g, path, 0.65, 4.0);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_GT(p->centre_m.x(), 0.9);
+  EXPECT_LT(p->centre_m.x(), 1.6);
+  EXPECT_GT(p->width_m, 0.5);
+  EXPECT_LT(p->width_m, 1.0);
+  EXPECT_GT(p->axis.x(), 0.5) << "across it the way the path goes";
 }
 
 TEST(FindPassage, AWallOnOneSideOnlyIsNoPassage) {

@@ -334,15 +334,27 @@ TEST(BridgeTrust, WithSecurityTheRobotsOwnCertificateAnnouncesIt) {
                                             "'s certificate"))
         << got.errors.front().toStdString();
     EXPECT_TRUE(got.announced.empty()) << "the impostor's announcement was taken";
-    robot.announce->write(a);  // the robot itself
-    EXPECT_TRUE(spinUntil([&] { return !got.announced.empty(); }, 15.0))
-        << "the robot's announcement was not accepted with its own certificate";
+    // The robot itself, again until taken (secure discovery of its writer may still be under
+    // way on a busy machine).
+    const bool taken = spinUntil(
+        [&] {
+          robot.announce->write(a);
+          return spinUntil([&] { return !got.announced.empty(); }, 0.5);
+        },
+        15.0);
+    EXPECT_TRUE(taken) << "the robot's announcement was not accepted with its own certificate";
     const auto jpeg = smallJpeg();
     for (std::uint64_t i = 1; i <= 20 && got.frames.empty(); ++i) {
       robot.publish(i, jpeg);
       spinUntil([] { return false; }, 0.1);
     }
     EXPECT_FALSE(got.frames.empty()) << "no video from the secured robot";
+    spinUntil(
+        [&] {
+          std::lock_guard<std::mutex> lock(m);
+          return !subject.empty();
+        },
+        5.0);
     {
       std::lock_guard<std::mutex> lock(m);
       std::printf("[info] subject of the robot's participant as a console sees it: \"%s\"\n",

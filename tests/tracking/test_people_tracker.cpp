@@ -38,17 +38,13 @@ TEST(PeopleTracker, APersonCrossingIsMovingWithItsVelocityAndPredictedAlongItsPa
   ASSERT_EQ(moving.size(), 1u) << "one person, the corridor walls are not tracked";
   EXPECT_NEAR(moving[0].velocity_mps.x(), 0.0, 0.1);
   EXPECT_NEAR(moving[0].velocity_mps.y(), 0.8, 0.1);
-  // Its discs cover where it will be in 1 s (y = 0.0 + ...) and none lies behind it.
-  const auto pts = tracker.predictedPoints(robot, 1.5);
-  ASSERT_FALSE(pts.empty());
+  // Predicted at constant velocity, it is where it will be in 1 s (y = 0.0 + ...), walking on.
+  const auto people = tracker.predicted(robot, 1.5);
+  ASSERT_EQ(people.size(), 1u);
   const Eigen::Vector2d in_1s = start + velocity * 2.5;
-  double nearest = 1e9, min_y = 1e9;
-  for (const auto& p : pts) {
-    nearest = std::min(nearest, (p - in_1s).norm());
-    min_y = std::min(min_y, p.y());
-  }
-  EXPECT_LT(nearest, 0.35);
-  EXPECT_GT(min_y, start.y() + velocity.y() * 1.5 - 0.5);
+  EXPECT_LT((people[0].position_m + people[0].velocity_mps * 1.0 - in_1s).norm(), 0.35);
+  EXPECT_GT(people[0].velocity_mps.y(), 0.5);
+  EXPECT_GE(people[0].radius_m, 0.25);
 }
 
 TEST(PeopleTracker, StaticThingsNeverMoveWhileTheRobotDrivesPastThem) {
@@ -105,7 +101,10 @@ TEST(PeopleTracker, APersonWhoStopsIsNoLongerPredictedAhead) {
     }
   }
   EXPECT_TRUE(tracker.movingTracks().empty());
-  EXPECT_TRUE(tracker.predictedPoints(robot, 4.0).empty());
+  // Still a person for a while (it may walk on), but predicted where it stands.
+  for (const auto& person : tracker.predicted(robot, 4.0))
+    EXPECT_LT(person.velocity_mps.norm(), 0.1);
+  EXPECT_TRUE(tracker.predicted(robot, 8.0).empty()) << "not moving for over 3 s";
 }
 
 TEST(PeopleTracker, TwoPeopleHeadOnKeepTheirOwnTracks) {
@@ -137,14 +136,15 @@ TEST(PeopleTracker, PredictionsAreInTheBaseFrameOfTheRobotNow) {
     tracker.update(castScan(scene, {0.0, 0.0, 0.0}, t, rng), {0.0, 0.0, 0.0});
   }
   ASSERT_EQ(tracker.movingTracks().size(), 1u);
-  const auto at_origin = tracker.predictedPoints({0.0, 0.0, 0.0}, 1.5);
-  const auto moved = tracker.predictedPoints({1.0, 0.0, M_PI / 2}, 1.5);
-  ASSERT_EQ(at_origin.size(), moved.size());
-  for (std::size_t i = 0; i < moved.size(); ++i) {
-    // Odometry point (x, y) seen from (1, 0, 90°): (y, -(x - 1)).
-    EXPECT_NEAR(moved[i].x(), at_origin[i].y(), 1e-9);
-    EXPECT_NEAR(moved[i].y(), -(at_origin[i].x() - 1.0), 1e-9);
-  }
+  const auto at_origin = tracker.predicted({0.0, 0.0, 0.0}, 1.5);
+  const auto moved = tracker.predicted({1.0, 0.0, M_PI / 2}, 1.5);
+  ASSERT_EQ(at_origin.size(), 1u);
+  ASSERT_EQ(moved.size(), 1u);
+  // Odometry point (x, y) seen from (1, 0, 90°): (y, -(x - 1)); directions turn by -90°.
+  EXPECT_NEAR(moved[0].position_m.x(), at_origin[0].position_m.y(), 1e-9);
+  EXPECT_NEAR(moved[0].position_m.y(), -(at_origin[0].position_m.x() - 1.0), 1e-9);
+  EXPECT_NEAR(moved[0].velocity_mps.x(), at_origin[0].velocity_mps.y(), 1e-9);
+  EXPECT_NEAR(moved[0].velocity_mps.y(), -at_origin[0].velocity_mps.x(), 1e-9);
 }
 
 TEST(PeopleTracker, BadInputIsIgnored) {
@@ -162,8 +162,7 @@ TEST(PeopleTracker, BadInputIsIgnored) {
   bad.stamp_s = 1.0;
   tracker.update(bad, {std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0});
   EXPECT_TRUE(tracker.tracks().empty());
-  EXPECT_TRUE(
-      tracker.predictedPoints({0.0, 0.0, 0.0}, std::numeric_limits<double>::quiet_NaN()).empty());
+  EXPECT_TRUE(tracker.predicted({0.0, 0.0, 0.0}, std::numeric_limits<double>::quiet_NaN()).empty());
   // Random ranges, repeated and backward stamps: bounded, no crash.
   std::mt19937 rng(6);
   std::uniform_real_distribution<float> r(0.05f, 7.0f);

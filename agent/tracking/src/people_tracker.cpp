@@ -273,33 +273,6 @@ std::vector<bool> PeopleTracker::personBeams(double stamp_s) const {
   return out;
 }
 
-std::vector<Eigen::Vector2d> PeopleTracker::predictedPoints(const core::Pose2D& robot_odom_now,
-                                                            double now_s) const {
-  std::vector<Eigen::Vector2d> out;
-  if (!finitePose(robot_odom_now) || !std::isfinite(now_s))
-    return out;
-  const core::Pose2D to_base = core::inverse(robot_odom_now);
-  const int steps = std::max(
-      0, static_cast<int>(std::floor(config_.horizon_s / std::max(config_.horizon_step_s, 1e-3))));
-  const int rim = std::max(config_.disc_points, 4);
-  for (const Track& tr : tracks_) {
-    if (!tr.moving)
-      continue;
-    const double r = std::max(tr.radius_m, config_.person_radius_m);
-    const double since_s = std::max(0.0, now_s - tr.last_seen_s);
-    for (int k = 0; k <= steps; ++k) {
-      const double ahead_s = since_s + k * config_.horizon_step_s;
-      const Eigen::Vector2d c = tr.position_m + tr.velocity_mps * ahead_s;
-      for (int j = 0; j < rim; ++j) {
-        const double a = 2.0 * M_PI * j / rim;
-        out.push_back(
-            core::transformPoint(to_base, c + r * Eigen::Vector2d(std::cos(a), std::sin(a))));
-      }
-    }
-  }
-  return out;
-}
-
 std::vector<PeopleTracker::Predicted> PeopleTracker::predicted(const core::Pose2D& robot_odom_now,
                                                                double now_s) const {
   std::vector<Predicted> out;

@@ -17,11 +17,10 @@
 /// for static_span_s (something standing there). Walls and large objects (wider clusters) are not
 /// tracked; they are static obstacles as before.
 ///
-/// predictedPoints() turns each moving track into obstacle points: its disc (radius_m of the
-/// person, at least person_radius_m) at now and every horizon_step_s up to horizon_s ahead,
-/// at constant velocity. Given to the navigator and the safety supervisor as obstacles, they
-/// keep the robot out of where a person is about to be: it slows, stops short of a crossing
-/// line, and goes on once the person has passed.
+/// predicted() gives the moving tracks (and those that moved within recent_moving_s) as
+/// discs with a velocity in the robot's base frame: the safety governor keeps every command
+/// out of where they will be (it slows, stops short of a crossing line, and goes on once the
+/// person has passed). personBeams() tells the passage grid which returns are people.
 ///
 /// Pure: no threads, no clock of its own (stamps come with the scans). Never throws on bad
 /// input (non-finite scans or poses are ignored).
@@ -60,10 +59,7 @@ struct TrackerConfig {
   double static_span_s = 2.0;
   double static_gap_s = 0.5;
   double max_static_fraction = 0.5;
-  double person_radius_m = 0.25;  ///< smallest disc a moving track is predicted as
-  double horizon_s = 1.5;         ///< how far ahead a moving track is predicted
-  double horizon_step_s = 0.1;    ///< spacing of the predicted discs
-  int disc_points = 12;           ///< points on each predicted disc's rim
+  double person_radius_m = 0.25;  ///< smallest disc a person is predicted as
   /// A track that stopped moving less than this long ago still counts as a person: for
   /// predicted() (at its current velocity: someone who stopped, or stands pressed against the
   /// robot) and personBeams() (a person who stops in a doorway is not a wall).
@@ -98,10 +94,6 @@ class PeopleTracker {
   const std::vector<Track>& tracks() const { return tracks_; }
   /// @brief The tracks that are moving.
   std::vector<Track> movingTracks() const;
-  /// @brief Obstacle points (robot base frame at robot_odom_now) of every moving track's
-  /// predicted discs from now_s to now_s + horizon_s; empty when nobody moves.
-  std::vector<Eigen::Vector2d> predictedPoints(const core::Pose2D& robot_odom_now,
-                                               double now_s) const;
   /// @brief Every track moving now or within recent_moving_s (extrapolated to now_s), in
   /// the robot base frame at robot_odom_now: position, velocity, radius (at least
   /// person_radius_m).

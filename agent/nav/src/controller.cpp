@@ -624,8 +624,4 @@ std::vector<tracking::PeopleTracker::Predicted> Controller::people() const {
   return impl_->tracker.predicted(impl_->localizer.pose(), impl_->clock.now_s());
 }
 
-const tracking::PeopleTracker& Controller::tracker() const {
-  return impl_->tracker;
-}
-
 }  // namespace clickgo::nav

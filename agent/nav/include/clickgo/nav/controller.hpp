@@ -118,7 +118,6 @@ class Controller {
   /// The people being tracked and moving, in the base frame now (empty when nobody moves
   /// or tracking is off).
   std::vector<tracking::PeopleTracker::Predicted> people() const;
-  const tracking::PeopleTracker& tracker() const;
   /// Called on every state change (same thread as the call that caused it).
   void setStateCallback(std::function<void(const NavStatusInfo&)> callback);
 

@@ -92,6 +92,22 @@ bool waitFor(Pred pred, double timeout_s) {
 struct Rig {
   TempDir dir{"clickgo_hw_lidar"};
   std::unique_ptr<PtyPair> pty = std::make_unique<PtyPair>(dir.path());
+  std::unique_ptr<RplidarEmulator> emu;
+
+  /// An emulated RPLidar answering on one end of the pair (false when the pair or the
+  /// emulator did not come up).
+  bool emulate(RplidarEmulator::RangeAtRaw range, const RplidarEmulator::Options& options) {
+    if (!pty->ok())
+      return false;
+    emu = std::make_unique<RplidarEmulator>(pty->b(), std::move(range), options);
+    return emu->start();
+  }
+  /// Source options for the other end of the pair.
+  RplidarOptions sourceOptions() const {
+    RplidarOptions o;
+    o.port = pty->a();
+    return o;
+  }
 };
 
 #define REQUIRE_SOCAT()           \
@@ -188,13 +204,10 @@ void checkRoom(int baud) {
 void checkEveryDirection(int nodes_per_revolution) {
   REQUIRE_SOCAT();
   Rig rig;
-  ASSERT_TRUE(rig.pty->ok());
   RplidarEmulator::Options eo;
   eo.nodes_per_revolution = nodes_per_revolution;
-  RplidarEmulator emu(rig.pty->b(), rampRange, eo);
-  ASSERT_TRUE(emu.start());
-  RplidarOptions opt;
-  opt.port = rig.pty->a();
+  ASSERT_TRUE(rig.emulate(rampRange, eo));
+  RplidarOptions opt = rig.sourceOptions();
   opt.range_max_m = 8.0;
   RplidarSource src(opt);
   ASSERT_NO_THROW(src.start());
@@ -240,14 +253,12 @@ TEST(RplidarSource, EveryDirectionAt1000NodesPerRevolution) {
 TEST(RplidarSource, JunkBytesInTheStreamAreSkipped) {
   REQUIRE_SOCAT();
   Rig rig;
-  ASSERT_TRUE(rig.pty->ok());
   RplidarEmulator::Options eo;
   eo.junk_every_nodes = 17;
   eo.junk_bytes = 3;
-  RplidarEmulator emu(rig.pty->b(), roomRange, eo);
-  ASSERT_TRUE(emu.start());
-  RplidarOptions opt;
-  opt.port = rig.pty->a();
+  ASSERT_TRUE(rig.emulate(roomRange, eo));
+  RplidarEmulator& emu = *rig.emu;
+  RplidarOptions opt = rig.sourceOptions();
   RplidarSource src(opt);
   ASSERT_NO_THROW(src.start());
   for (int k = 0; k < 5; ++k) {
@@ -273,13 +284,11 @@ TEST(RplidarSource, JunkBytesInTheStreamAreSkipped) {
 TEST(RplidarSource, MotorBoardGetsPwmOnAndOff) {
   REQUIRE_SOCAT();
   Rig rig;
-  ASSERT_TRUE(rig.pty->ok());
   RplidarEmulator::Options eo;
   eo.motor_board = true;
-  RplidarEmulator emu(rig.pty->b(), roomRange, eo);
-  ASSERT_TRUE(emu.start());
-  RplidarOptions opt;
-  opt.port = rig.pty->a();
+  ASSERT_TRUE(rig.emulate(roomRange, eo));
+  RplidarEmulator& emu = *rig.emu;
+  RplidarOptions opt = rig.sourceOptions();
   opt.baud = 256000;
   opt.motor_pwm = 700;
   {
@@ -357,13 +366,11 @@ TEST(RplidarSource, SilentPortThrowsNamingIt) {
 TEST(RplidarSource, HealthErrorIsRefused) {
   REQUIRE_SOCAT();
   Rig rig;
-  ASSERT_TRUE(rig.pty->ok());
   RplidarEmulator::Options eo;
   eo.health_status = 2;
-  RplidarEmulator emu(rig.pty->b(), roomRange, eo);
-  ASSERT_TRUE(emu.start());
-  RplidarOptions opt;
-  opt.port = rig.pty->a();
+  ASSERT_TRUE(rig.emulate(roomRange, eo));
+  RplidarEmulator& emu = *rig.emu;
+  RplidarOptions opt = rig.sourceOptions();
   RplidarSource src(opt);
   try {
     src.start();
@@ -381,13 +388,10 @@ TEST(RplidarSource, HealthErrorIsRefused) {
 TEST(RplidarSource, HealthWarningIsAccepted) {
   REQUIRE_SOCAT();
   Rig rig;
-  ASSERT_TRUE(rig.pty->ok());
   RplidarEmulator::Options eo;
   eo.health_status = 1;
-  RplidarEmulator emu(rig.pty->b(), roomRange, eo);
-  ASSERT_TRUE(emu.start());
-  RplidarOptions opt;
-  opt.port = rig.pty->a();
+  ASSERT_TRUE(rig.emulate(roomRange, eo));
+  RplidarOptions opt = rig.sourceOptions();
   RplidarSource src(opt);
   ASSERT_NO_THROW(src.start());
   EXPECT_EQ(src.deviceInfo()->health.status, 1);
@@ -397,13 +401,10 @@ TEST(RplidarSource, HealthWarningIsAccepted) {
 TEST(RplidarSource, GarbledStreamNeitherCrashesNorHangs) {
   REQUIRE_SOCAT();
   Rig rig;
-  ASSERT_TRUE(rig.pty->ok());
   RplidarEmulator::Options eo;
   eo.garble = true;
-  RplidarEmulator emu(rig.pty->b(), roomRange, eo);
-  ASSERT_TRUE(emu.start());
-  RplidarOptions opt;
-  opt.port = rig.pty->a();
+  ASSERT_TRUE(rig.emulate(roomRange, eo));
+  RplidarOptions opt = rig.sourceOptions();
   const double t0 = steadyNow();
   {
     RplidarSource src(opt);
@@ -430,11 +431,9 @@ TEST(RplidarSource, GarbledStreamNeitherCrashesNorHangs) {
 TEST(RplidarSource, ADeviceThatFallsSilentIsRestarted) {
   REQUIRE_SOCAT();
   Rig rig;
-  ASSERT_TRUE(rig.pty->ok());
-  RplidarEmulator emu(rig.pty->b(), roomRange, {});
-  ASSERT_TRUE(emu.start());
-  RplidarOptions opt;
-  opt.port = rig.pty->a();
+  ASSERT_TRUE(rig.emulate(roomRange, {}));
+  RplidarEmulator& emu = *rig.emu;
+  RplidarOptions opt = rig.sourceOptions();
   RplidarSource src(opt);
   ASSERT_NO_THROW(src.start());
   ASSERT_TRUE(waitScan(src, 5.0).has_value());

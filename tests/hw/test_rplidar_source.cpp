@@ -380,9 +380,15 @@ TEST(RplidarSource, HealthErrorIsRefused) {
     EXPECT_NE(std::string(e.what()).find("health error"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(emu.scanning()) << "no scan started";
+  // RESET is the last command written; the emulator sees it once the bytes have crossed
+  // the pty pair.
+  const auto has_reset = [&] {
+    const auto c = emu.commands();
+    return std::find(c.begin(), c.end(), 0x40) != c.end();
+  };
+  EXPECT_TRUE(waitFor(has_reset, 2.0)) << "RESET sent";
   const auto cmds = emu.commands();
   EXPECT_EQ(std::find(cmds.begin(), cmds.end(), 0x20), cmds.end()) << "no SCAN sent";
-  EXPECT_NE(std::find(cmds.begin(), cmds.end(), 0x40), cmds.end()) << "RESET sent";
 }
 
 TEST(RplidarSource, HealthWarningIsAccepted) {

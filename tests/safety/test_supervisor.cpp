@@ -104,6 +104,18 @@ TEST_F(SupervisorTest, JoystickDrivesAndTheWatchdogStopsIt) {
   EXPECT_GE(stopped_at, 0.29);
   EXPECT_EQ(out.stop_cause, "watchdog");
   EXPECT_TRUE(hasEvent(sup_.takeEvents(), SafetyEvent::Kind::stop, "watchdog"));
+  // The cause stays until new input (one event only), then clears.
+  for (int i = 0; i < 20; ++i) {
+    run(0.01);
+    out = sup_.update(0.0, 0.0, false);
+  }
+  EXPECT_EQ(out.stop_cause, "watchdog");
+  EXPECT_TRUE(sup_.takeEvents().empty());
+  joystick(0.3, 0.0);
+  run(0.01);
+  out = sup_.update(0.0, 0.0, false);
+  EXPECT_GT(out.v_mps, 0.0);
+  EXPECT_EQ(out.stop_cause, "");
 }
 
 TEST_F(SupervisorTest, DeadmanReleasedOrZeroStickGivesZero) {

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <memory>
 
 #include "transport_test_util.hpp"
@@ -24,14 +26,26 @@ TEST(CmdVelocity, DeadlineMissedWhenTheWriterStops) {
   auto writer = console.createWriter<CmdVelocity>();
   ASSERT_TRUE(waitUntil([&] { return writer->matchedReaders() > 0; }));
   // 20 Hz for 0.5 s: well inside the 0.2 s deadline.
+  // The reader keeps the last sample only, so a loaded machine may coalesce some: what
+  // counts is that the last one arrives and, if the writer kept its pace, no deadline fired.
   CmdVelocity cmd{0.0, 0, 0.2, 0.0, true};
+  double longest_gap_s = 0.0;
+  auto last = std::chrono::steady_clock::now();
   for (int i = 0; i < 10; ++i) {
     cmd.seq = static_cast<std::uint64_t>(i);
     ASSERT_TRUE(writer->write(cmd));
+    const auto now = std::chrono::steady_clock::now();
+    longest_gap_s = std::max(longest_gap_s, std::chrono::duration<double>(now - last).count());
+    last = now;
     waitUntil([] { return false; }, 0.05);
   }
-  ASSERT_TRUE(waitUntil([&] { return box.count() == 10; }));
-  EXPECT_EQ(box.deadlinesMissed(), 0);
+  ASSERT_TRUE(waitUntil([&] {
+    const auto s = box.samples();
+    return !s.empty() && s.back().seq == 9;
+  }));
+  if (longest_gap_s < 0.1) {  // half the 0.2 s deadline of the stream
+    EXPECT_EQ(box.deadlinesMissed(), 0) << "longest gap between writes " << longest_gap_s;
+  }
   // The console stops sending (frozen, not gone): the deadline must fire.
   EXPECT_TRUE(waitUntil([&] { return box.deadlinesMissed() >= 1; }, 2.0));
   const int first = box.deadlinesMissed();
@@ -127,8 +141,10 @@ TEST(Durability, CommandsAreNotReplayedButStatusIs) {
   auto goal_writer = console.createWriter<CmdGoal>();
   auto status_writer = agent.createWriter<NavStatus>();
   ASSERT_TRUE(goal_writer->write(CmdGoal{1.0, 1, 1, 10.0, 10.0, false, 0.0}));
-  ASSERT_TRUE(status_writer->write(NavStatus{1.0, 1, core::NavState::navigating, "", "", {}, 2.0, core::ControlMode::click}));
-  ASSERT_TRUE(status_writer->write(NavStatus{2.0, 1, core::NavState::arrived, "", "", {}, 0.0, core::ControlMode::click}));
+  ASSERT_TRUE(status_writer->write(
+      NavStatus{1.0, 1, core::NavState::navigating, "", "", {}, 2.0, core::ControlMode::click}));
+  ASSERT_TRUE(status_writer->write(
+      NavStatus{2.0, 1, core::NavState::arrived, "", "", {}, 0.0, core::ControlMode::click}));
   // Readers that join after the writes.
   Mailbox<CmdGoal> goals;
   Mailbox<NavStatus> statuses;

@@ -5,8 +5,8 @@
 
 namespace clickgo::safety {
 
-Supervisor::Supervisor(const agent::Clock& clock, core::Polygon2D footprint_m,
-                       SafetyConfig config, const agent::Clock* sensor_clock)
+Supervisor::Supervisor(const agent::Clock& clock, core::Polygon2D footprint_m, SafetyConfig config,
+                       const agent::Clock* sensor_clock)
     : clock_(clock),
       sensor_(sensor_clock != nullptr ? *sensor_clock : clock),
       config_(config),
@@ -140,8 +140,9 @@ SafetyOutput Supervisor::update(double nav_v_mps, double nav_w_radps, bool goal_
   if (cause.empty() && g.limit == Limit::obstacle && g.v_mps == 0.0 && g.w_radps == 0.0) {
     cause = "obstacle";
   }
-  if (cause.empty() && cause_ == "operator" && !joystick_moving_ && !goal_active) {
-    cause = "operator";  // held until new input
+  if (cause.empty() && (cause_ == "operator" || cause_ == "watchdog") && !joystick_moving_ &&
+      !goal_active) {
+    cause = cause_;  // held until new input, so the operator sees why the robot stopped
   }
   setCause(cause);
   out.stop_cause = cause_;

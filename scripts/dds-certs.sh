@@ -154,7 +154,7 @@ openssl smime -sign -in "$ca/governance.xml" -text -out "$ca/governance.p7s" \
   -signer "$ca/ca_cert.pem" -inkey "$ca/ca_key.pem"
 
 streams="video robot_description odometry scan nav_status path"
-commands="cmd_velocity cmd_goal cmd_control"
+commands="cmd_velocity cmd_goal cmd_control link_report"
 topics_xml() {  # list of topic short names -> <topic> elements
   local t; for t in $1; do printf '<topic>clickgo/%s</topic>' "$t"; done
 }

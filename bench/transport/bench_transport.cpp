@@ -194,7 +194,7 @@ void BM_VideoOneWay(benchmark::State& state) {
   VideoFrame f;
   f.width_px = 1280;
   f.height_px = 720;
-  f.jpeg.assign(static_cast<std::size_t>(state.range(0)), 0xa5);
+  f.data.assign(static_cast<std::size_t>(state.range(0)), 0xa5);
   std::vector<double> lat;
   int sent = 0;
   for (auto _ : state) {
@@ -221,7 +221,7 @@ void BM_VideoStream(benchmark::State& state) {
   const double fps = static_cast<double>(state.range(0));
   const int frames = 150;
   VideoFrame f;
-  f.jpeg.assign(300 << 10, 0x5a);
+  f.data.assign(300 << 10, 0x5a);
   for (auto _ : state) {
     const std::uint64_t first = g_seq;
     const auto start = std::chrono::steady_clock::now();

@@ -382,7 +382,7 @@ void DdsBridge::decodePending() {
     return;
   }
   ShownFrame out;
-  QImage img = QImage::fromData(f->jpeg.data(), static_cast<int>(f->jpeg.size()), "JPG");
+  QImage img = QImage::fromData(f->data.data(), static_cast<int>(f->data.size()), "JPG");
   if (img.isNull()) {
     emit error(tr("A video frame could not be decoded (frame %1).").arg(f->frame_id));
     return;
@@ -391,8 +391,8 @@ void DdsBridge::decodePending() {
     img = img.convertToFormat(QImage::Format_RGB32);
   }
   out.image = std::move(img);
-  f->jpeg.clear();
-  f->jpeg.shrink_to_fit();
+  f->data.clear();
+  f->data.shrink_to_fit();
   if (f->width_px <= 0 || f->height_px <= 0) {
     f->width_px = out.image.width();
     f->height_px = out.image.height();

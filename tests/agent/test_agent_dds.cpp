@@ -92,9 +92,9 @@ TEST_F(AgentDds, PublishesVideoDescriptionAndAnnouncement) {
   EXPECT_FALSE(description_.robot.footprint_m.empty());
   transport::VideoFrame frame;
   ASSERT_TRUE(client_->waitForFrame(10.0, &frame));
-  EXPECT_GT(frame.jpeg.size(), 1000u);
-  EXPECT_EQ(frame.jpeg[0], 0xFF);  // JPEG SOI marker
-  EXPECT_EQ(frame.jpeg[1], 0xD8);
+  EXPECT_GT(frame.data.size(), 1000u);
+  EXPECT_EQ(frame.data[0], 0xFF);  // JPEG SOI marker
+  EXPECT_EQ(frame.data[1], 0xD8);
   EXPECT_EQ(frame.joints_deg.count("tilt"), 1u);
   EXPECT_NEAR(frame.stamp_s, ConsoleClient::wallNow(), 2.0);
   transport::VideoFrame next;

@@ -112,7 +112,7 @@ struct Publisher {
     f.stamp_s = transport::wireNow_s();
     f.width_px = 64;
     f.height_px = 48;
-    f.jpeg = jpeg;
+    f.data = jpeg;
     video->write(f);
     transport::NavStatus s;
     s.stamp_s = f.stamp_s;

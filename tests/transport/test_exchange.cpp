@@ -62,7 +62,7 @@ TEST_F(Exchange, VideoFrame) {
   a.stamp_s = 1765600000.125;
   a.width_px = 1280;
   a.height_px = 720;
-  a.jpeg = {0xff, 0xd8, 0x00, 0x7f, 0x80, 0xff, 0xd9};
+  a.data = {0xff, 0xd8, 0x00, 0x7f, 0x80, 0xff, 0xd9};
   a.joints_deg = {{"pan", -12.5}, {"tilt", 20.25}};
   a.odom_pose = {1.5, -2.25, 0.75};
   const auto b = roundTrip(agent_, console_, a);
@@ -70,9 +70,81 @@ TEST_F(Exchange, VideoFrame) {
   EXPECT_DOUBLE_EQ(b.stamp_s, a.stamp_s);
   EXPECT_EQ(b.width_px, a.width_px);
   EXPECT_EQ(b.height_px, a.height_px);
-  EXPECT_EQ(b.jpeg, a.jpeg);
+  EXPECT_EQ(b.data, a.data);
+  EXPECT_EQ(b.encoding, "jpeg");
+  EXPECT_TRUE(b.keyframe);
   EXPECT_EQ(b.joints_deg, a.joints_deg);
   expectPose(b.odom_pose, a.odom_pose);
+}
+
+TEST_F(Exchange, VideoFrameH264NotKeyframe) {
+  VideoFrame a;
+  a.frame_id = 7;
+  a.encoding = "h264";
+  a.keyframe = false;
+  a.data = {0x00, 0x00, 0x00, 0x01, 0x41, 0x9a, 0x02};
+  const auto b = roundTrip(agent_, console_, a);
+  EXPECT_EQ(b.encoding, "h264");
+  EXPECT_FALSE(b.keyframe);
+  EXPECT_EQ(b.data, a.data);
+}
+
+TEST_F(Exchange, VideoEncodingAsAnEnumNameIsRead) {
+  VideoFrame a;
+  a.frame_id = 8;
+  a.encoding = "ENC_H264";  // how another implementation may spell an enum
+  const auto b = roundTrip(agent_, console_, a);
+  EXPECT_EQ(b.encoding, "h264");
+}
+
+TEST(Limits, AVideoEncodingOtherThanJpegOrH264IsNotSent) {
+  Node agent(loopbackOptions(3, "webot_enc", "agent"));
+  auto video = agent.createWriter<VideoFrame>();
+  VideoFrame frame;
+  frame.encoding = "png";
+  EXPECT_FALSE(video->write(frame));
+  frame.encoding = "JPEG";
+  EXPECT_TRUE(video->write(frame));
+}
+
+TEST_F(Exchange, LinkReport) {
+  LinkReport a;
+  a.stamp_s = 12.5;
+  a.seq = 3;
+  a.window_s = 1.0;
+  a.frames_received = 29;
+  a.first_frame_id = 100;
+  a.last_frame_id = 130;
+  a.bytes_received = 123456;
+  a.delay_p50_ms = 81.5;
+  a.jitter_ms = 6.25;
+  a.rtt_ms = 151.0;
+  a.keyframe_request = true;
+  const auto b = roundTrip(console_, agent_, a);
+  EXPECT_EQ(b.seq, a.seq);
+  EXPECT_DOUBLE_EQ(b.window_s, a.window_s);
+  EXPECT_EQ(b.frames_received, a.frames_received);
+  EXPECT_EQ(b.first_frame_id, a.first_frame_id);
+  EXPECT_EQ(b.last_frame_id, a.last_frame_id);
+  EXPECT_EQ(b.bytes_received, a.bytes_received);
+  EXPECT_DOUBLE_EQ(b.delay_p50_ms, a.delay_p50_ms);
+  EXPECT_DOUBLE_EQ(b.jitter_ms, a.jitter_ms);
+  EXPECT_DOUBLE_EQ(b.rtt_ms, a.rtt_ms);
+  EXPECT_TRUE(b.keyframe_request);
+}
+
+TEST(Limits, ImplausibleLinkReportsAreNotSent) {
+  Node console(loopbackOptions(3, "webot_lr", "console"));
+  auto w = console.createWriter<LinkReport>();
+  LinkReport r;
+  r.window_s = 1.0;
+  EXPECT_TRUE(w->write(r));
+  r.delay_p50_ms = std::nan("");
+  EXPECT_FALSE(w->write(r));
+  r.delay_p50_ms = 10.0;
+  r.first_frame_id = 5;
+  r.last_frame_id = 4;
+  EXPECT_FALSE(w->write(r));
 }
 
 TEST_F(Exchange, RobotDescription) {
@@ -193,8 +265,16 @@ TEST_F(Exchange, Scan) {
 }
 
 TEST_F(Exchange, NavStatus) {
-  NavStatus a{7.5,  42,   core::NavState::failed, "blocked by an obstacle", "unreachable",
-              {1.0, 2.0, 0.5}, 1.25, core::ControlMode::joystick, "op1@desk", "0123456789abcdef01234567"};
+  NavStatus a{7.5,
+              42,
+              core::NavState::failed,
+              "blocked by an obstacle",
+              "unreachable",
+              {1.0, 2.0, 0.5},
+              1.25,
+              core::ControlMode::joystick,
+              "op1@desk",
+              "0123456789abcdef01234567"};
   const auto b = roundTrip(agent_, console_, a);
   EXPECT_EQ(b.controller_id, a.controller_id);
   EXPECT_EQ(b.controller_participant, a.controller_participant);
@@ -288,15 +368,15 @@ void largeFramesArriveWhole(bool shared_memory) {
   VideoFrame frame;
   frame.width_px = 1280;
   frame.height_px = 720;
-  frame.jpeg.resize(300 * 1024);
-  for (auto& b : frame.jpeg) {
+  frame.data.resize(300 * 1024);
+  for (auto& b : frame.data) {
     b = static_cast<std::uint8_t>(byte(rng));
   }
   // Ten frames, paced like a 30 fps camera; keep-last-1 best effort may drop some, but
   // every frame that arrives must be whole and most must arrive on one host.
   for (int i = 0; i < 10; ++i) {
     frame.frame_id = static_cast<std::uint64_t>(i);
-    frame.jpeg[0] = static_cast<std::uint8_t>(i);
+    frame.data[0] = static_cast<std::uint8_t>(i);
     EXPECT_TRUE(writer->write(frame));
     waitUntil([&] { return box.count() > static_cast<std::size_t>(i); }, 0.033);
   }
@@ -305,9 +385,9 @@ void largeFramesArriveWhole(bool shared_memory) {
   const std::size_t needed = shared_memory ? 5 : 1;
   ASSERT_TRUE(waitUntil([&] { return box.count() >= needed; }));
   for (const auto& got : box.samples()) {
-    ASSERT_EQ(got.jpeg.size(), frame.jpeg.size());
-    EXPECT_EQ(got.jpeg[0], static_cast<std::uint8_t>(got.frame_id));
-    EXPECT_TRUE(std::equal(got.jpeg.begin() + 1, got.jpeg.end(), frame.jpeg.begin() + 1));
+    ASSERT_EQ(got.data.size(), frame.data.size());
+    EXPECT_EQ(got.data[0], static_cast<std::uint8_t>(got.frame_id));
+    EXPECT_TRUE(std::equal(got.data.begin() + 1, got.data.end(), frame.data.begin() + 1));
   }
 }
 
@@ -323,9 +403,9 @@ TEST(Limits, OversizedSamplesAreNotSent) {
   Node agent(loopbackOptions(3, "webot_1", "agent"));
   auto video = agent.createWriter<VideoFrame>();
   VideoFrame frame;
-  frame.jpeg.resize((4u << 20) + 1);
+  frame.data.resize((4u << 20) + 1);
   EXPECT_FALSE(video->write(frame));
-  frame.jpeg.resize(4u << 20);
+  frame.data.resize(4u << 20);
   EXPECT_TRUE(video->write(frame));
   auto scan_writer = agent.createWriter<Scan>();
   Scan scan;

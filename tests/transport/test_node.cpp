@@ -175,7 +175,7 @@ TEST(Teardown, NoShmLeftoversAfterTheNodesAreDestroyed) {
     auto writer = agent.createWriter<VideoFrame>();
     ASSERT_TRUE(waitUntil([&] { return writer->matchedReaders() > 0; }));
     VideoFrame frame;
-    frame.jpeg.assign(100000, 0x55);
+    frame.data.assign(100000, 0x55);
     ASSERT_TRUE(writeUntilReceived(*writer, frame, box));
     ours = test_support::shmFilesOf(::getpid());
     // The nodes exchanged data over SHM, so this process must map some segments.

@@ -43,7 +43,7 @@ ConsoleClient::ConsoleClient(const ConsoleClientOptions& options)
       video_.first_s = now;
     }
     ++video_.frames;
-    video_.bytes += f.jpeg.size();
+    video_.bytes += f.data.size();
     video_.last_s = now;
     video_.latencies_s.push_back(now_wall - f.stamp_s);
     frame_ = f;

@@ -61,7 +61,7 @@ void VideoEncoder::loop() {
       spdlog::warn("JPEG encoding failed: {}", e.what());
       continue;
     }
-    job->first.jpeg.assign(buffer.begin(), buffer.end());
+    job->first.data.assign(buffer.begin(), buffer.end());
     if (writer_.write(job->first)) {
       frames_.fetch_add(1);
       bytes_.fetch_add(buffer.size());

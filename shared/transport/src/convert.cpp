@@ -3,7 +3,11 @@
 
 #include "convert.hpp"
 
+#include <cctype>
+#include <cmath>
 #include <cstdint>
+#include <iterator>
+#include <string>
 #include <utility>
 
 namespace clickgo::transport::detail {
@@ -146,12 +150,38 @@ bool withinLimits(const m::RobotAnnouncement& in, std::string* why) {
 
 // --- clickgo/video --------------------------------------------------------------------------
 
+namespace {
+
+/// "jpeg" / "h264" from either spelling: the string itself in any case, or an enum name that
+/// ends in JPEG / H264 (e.g. "ENCODING_H264"). Anything else is returned lower-cased.
+std::string normalEncoding(const std::string& raw) {
+  std::string lower;
+  for (const char c : raw) {
+    lower.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+  }
+  const auto ends = [&](const std::string& tail) {
+    return lower.size() >= tail.size() &&
+           lower.compare(lower.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  if (ends("jpeg")) {
+    return "jpeg";
+  }
+  if (ends("h264")) {
+    return "h264";
+  }
+  return lower;
+}
+
+}  // namespace
+
 void toIdl(const VideoFrame& in, m::VideoFrame* out) {
   out->frame_id(in.frame_id);
   out->stamp_s(in.stamp_s);
   out->width_px(in.width_px);
   out->height_px(in.height_px);
-  out->jpeg(in.jpeg);
+  setText(out->encoding(), in.encoding);
+  out->keyframe(in.keyframe);
+  out->data(in.data);
   out->joints_deg(toIdl(in.joints_deg));
   out->odom_pose(toIdl(in.odom_pose));
 }
@@ -161,14 +191,23 @@ void fromIdl(const m::VideoFrame& in, VideoFrame* out) {
   out->stamp_s = in.stamp_s();
   out->width_px = in.width_px();
   out->height_px = in.height_px();
-  out->jpeg = in.jpeg();
+  out->encoding = normalEncoding(text(in.encoding()));
+  out->keyframe = in.keyframe();
+  out->data = in.data();
   out->joints_deg = fromIdl(in.joints_deg());
   out->odom_pose = fromIdl(in.odom_pose());
 }
 
 bool withinLimits(const m::VideoFrame& in, std::string* why) {
+  const std::string encoding = normalEncoding(text(in.encoding()));
+  if (encoding != "jpeg" && encoding != "h264") {
+    if (why != nullptr) {
+      *why = "encoding '" + text(in.encoding()).substr(0, 16) + "' is neither jpeg nor h264";
+    }
+    return false;
+  }
   return LimitCheck(why)
-      .size("jpeg", in.jpeg().size(), Limits::kMaxJpegBytes)
+      .size("data", in.data().size(), Limits::kMaxVideoBytes)
       .joints("joints_deg", in.joints_deg(), Limits::kMaxJoints)
       .ok();
 }
@@ -472,9 +511,7 @@ void fromIdl(const m::CmdControl& in, CmdControl* out) {
 }
 
 bool withinLimits(const m::CmdControl& in, std::string* why) {
-  return LimitCheck(why)
-      .joints("joints_deg", in.joints_deg(), Limits::kMaxJoints)
-      .ok();
+  return LimitCheck(why).joints("joints_deg", in.joints_deg(), Limits::kMaxJoints).ok();
 }
 
 void toIdl(const Heartbeat& in, m::Heartbeat* out) {
@@ -499,6 +536,56 @@ bool withinLimits(const m::Heartbeat& in, std::string* why) {
   (void)in;
   (void)why;
   return true;  // only bounded strings: Fast DDS cuts them at the bound
+}
+
+void toIdl(const LinkReport& in, m::LinkReport* out) {
+  out->stamp_s(in.stamp_s);
+  out->seq(in.seq);
+  out->window_s(in.window_s);
+  out->frames_received(in.frames_received);
+  out->first_frame_id(in.first_frame_id);
+  out->last_frame_id(in.last_frame_id);
+  out->bytes_received(in.bytes_received);
+  out->delay_p50_ms(in.delay_p50_ms);
+  out->jitter_ms(in.jitter_ms);
+  out->rtt_ms(in.rtt_ms);
+  out->keyframe_request(in.keyframe_request);
+}
+
+void fromIdl(const m::LinkReport& in, LinkReport* out) {
+  out->stamp_s = in.stamp_s();
+  out->seq = in.seq();
+  out->window_s = in.window_s();
+  out->frames_received = in.frames_received();
+  out->first_frame_id = in.first_frame_id();
+  out->last_frame_id = in.last_frame_id();
+  out->bytes_received = in.bytes_received();
+  out->delay_p50_ms = in.delay_p50_ms();
+  out->jitter_ms = in.jitter_ms();
+  out->rtt_ms = in.rtt_ms();
+  out->keyframe_request = in.keyframe_request();
+}
+
+bool withinLimits(const m::LinkReport& in, std::string* why) {
+  // Figures the agent computes with: finite, not negative except the -1 of "unknown".
+  const double figures[] = {in.stamp_s(), in.window_s(), in.delay_p50_ms(), in.jitter_ms(),
+                            in.rtt_ms()};
+  const char* names[] = {"stamp_s", "window_s", "delay_p50_ms", "jitter_ms", "rtt_ms"};
+  for (std::size_t i = 0; i < std::size(figures); ++i) {
+    if (!std::isfinite(figures[i]) || figures[i] < -1.0 || figures[i] > 1e9) {
+      if (why != nullptr) {
+        *why = std::string(names[i]) + " is not a plausible figure";
+      }
+      return false;
+    }
+  }
+  if (in.window_s() > 60.0 || in.last_frame_id() < in.first_frame_id()) {
+    if (why != nullptr) {
+      *why = in.window_s() > 60.0 ? "window_s over 60 s" : "last_frame_id before first_frame_id";
+    }
+    return false;
+  }
+  return true;
 }
 
 }  // namespace clickgo::transport::detail

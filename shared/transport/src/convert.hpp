@@ -18,7 +18,7 @@ namespace clickgo::transport::detail {
 /// @brief The bounds of idl/*.idl (keep both in step): a sample over one is dropped on
 /// receipt (and reported), and write() refuses to send one.
 struct Limits {
-  static constexpr std::size_t kMaxJpegBytes = 4194304;  ///< VideoFrame.jpeg
+  static constexpr std::size_t kMaxVideoBytes = 4194304;  ///< VideoFrame.data
   static constexpr std::size_t kMaxBeams = 10000;        ///< Scan.angles_rad, ranges_m
   static constexpr std::size_t kMaxPathPoses = 10000;    ///< Path.poses
   static constexpr std::size_t kMaxJoints = 16;          ///< VideoFrame, CmdControl joints
@@ -53,6 +53,7 @@ CLICKGO_IDL_OF(CmdVelocity);
 CLICKGO_IDL_OF(CmdGoal);
 CLICKGO_IDL_OF(CmdControl);
 CLICKGO_IDL_OF(Heartbeat);
+CLICKGO_IDL_OF(LinkReport);
 #undef CLICKGO_IDL_OF
 
 #define CLICKGO_CONVERTERS(Message)                              \
@@ -71,6 +72,7 @@ CLICKGO_CONVERTERS(CmdVelocity);
 CLICKGO_CONVERTERS(CmdGoal);
 CLICKGO_CONVERTERS(CmdControl);
 CLICKGO_CONVERTERS(Heartbeat);
+CLICKGO_CONVERTERS(LinkReport);
 #undef CLICKGO_CONVERTERS
 
 }  // namespace clickgo::transport::detail

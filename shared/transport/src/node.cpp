@@ -4,6 +4,9 @@
 
 #include "clickgo/transport/node.hpp"
 
+#include <fastdds/rtps/common/InstanceHandle.h>
+#include <fastdds/rtps/common/Token.h>
+
 #include <atomic>
 #include <cmath>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -18,8 +21,6 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/common/InstanceHandle.h>
-#include <fastdds/rtps/common/Token.h>
 #include <map>
 #include <mutex>
 #include <shared_mutex>
@@ -60,6 +61,8 @@ const char* topicName(TopicId id) {
       return "clickgo/cmd_control";
     case TopicId::heartbeat:
       return "clickgo/heartbeat";
+    case TopicId::link_report:
+      return "clickgo/link_report";
   }
   return "clickgo/unknown";
 }
@@ -90,6 +93,7 @@ CLICKGO_PUBSUB_OF(CmdVelocity);
 CLICKGO_PUBSUB_OF(CmdGoal);
 CLICKGO_PUBSUB_OF(CmdControl);
 CLICKGO_PUBSUB_OF(Heartbeat);
+CLICKGO_PUBSUB_OF(LinkReport);
 #undef CLICKGO_PUBSUB_OF
 
 constexpr int kMaxDomainId = 232;  // above, Fast DDS's port arithmetic calls exit()
@@ -155,8 +159,9 @@ std::string prefixHex(const dds::InstanceHandle_t& writer) {
 /// the identity token each one announces (PKI-DH property "dds.cert.sn").
 class SubjectBook : public dds::DomainParticipantListener {
  public:
-  void on_participant_discovery(dds::DomainParticipant* /*participant*/,
-                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+  void on_participant_discovery(
+      dds::DomainParticipant* /*participant*/,
+      eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
     const std::string prefix = prefixHex(info.info.m_guid.guidPrefix);
     std::lock_guard<std::mutex> lock(mutex_);
@@ -198,8 +203,8 @@ struct NodeCore {
   dds::Publisher* publishers[2] = {nullptr, nullptr};  ///< [0] default, [1] robot partition
   dds::Subscriber* subscribers[2] = {nullptr, nullptr};
   std::map<TopicId, dds::Topic*> topics;
-  SubjectBook subjects;   ///< participant listener; outlives the participant
-  std::string self;       ///< this participant's GUID prefix
+  SubjectBook subjects;  ///< participant listener; outlives the participant
+  std::string self;      ///< this participant's GUID prefix
 
   Sender senderOf(const dds::InstanceHandle_t& writer) const {
     Sender s;
@@ -666,6 +671,7 @@ CLICKGO_INSTANTIATE(CmdVelocity);
 CLICKGO_INSTANTIATE(CmdGoal);
 CLICKGO_INSTANTIATE(CmdControl);
 CLICKGO_INSTANTIATE(Heartbeat);
+CLICKGO_INSTANTIATE(LinkReport);
 #undef CLICKGO_INSTANTIATE
 
 }  // namespace clickgo::transport

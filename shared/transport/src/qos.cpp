@@ -99,6 +99,9 @@ StreamQos streamQos(TopicId id) {
     case TopicId::heartbeat:
       q.depth_reader = 4;
       break;
+    case TopicId::link_report:
+      q.depth_reader = 4;  // best effort: a lost report is replaced by the next one
+      break;
   }
   return q;
 }

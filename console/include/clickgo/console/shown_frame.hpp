@@ -9,7 +9,7 @@
 
 namespace clickgo::console {
 
-/// @brief A decoded frame. `meta.jpeg` is emptied after decoding.
+/// @brief A decoded frame. `meta.data` is emptied after decoding.
 struct ShownFrame {
   transport::VideoFrame meta;
   QImage image;

@@ -43,13 +43,17 @@ struct RobotAnnouncement {
   std::vector<std::string> capabilities;  ///< e.g. "click_goal", "joystick", "pan_tilt", "sim"
 };
 
-/// clickgo/video: one JPEG frame with what is needed to project a click on it.
+/// clickgo/video: one picture with what is needed to project a click on it.
 struct VideoFrame {
   std::uint64_t frame_id = 0;
   double stamp_s = 0.0;  ///< capture time
   int width_px = 0;
   int height_px = 0;
-  std::vector<std::uint8_t> jpeg;
+  /// "jpeg" (data: a JPEG file) or "h264" (data: one Annex B access unit). The receiver also
+  /// takes an enum name ending in JPEG / H264 (another implementation's IDL) and lower-cases.
+  std::string encoding = "jpeg";
+  bool keyframe = true;  ///< h264: exactly on IDR access units (SPS and PPS in-band)
+  std::vector<std::uint8_t> data;
   core::JointValues joints_deg;  ///< camera joints at capture
   core::Pose2D odom_pose;        ///< odometry pose of the base at capture
 };
@@ -83,11 +87,11 @@ struct NavStatus {
   double stamp_s = 0.0;
   std::uint64_t goal_id = 0;
   core::NavState state = core::NavState::idle;  ///< its word on the wire
-  std::string reason;   ///< words for the operator; empty if none
+  std::string reason;                           ///< words for the operator; empty if none
   /// Code of the last refused goal or command ("outside_image", "not_in_control", ...) in
   /// the first status after the refusal, else empty.
   std::string refusal;
-  core::Pose2D goal;    ///< odometry frame
+  core::Pose2D goal;  ///< odometry frame
   double distance_left_m = 0.0;
   core::ControlMode mode = core::ControlMode::click;  ///< its word on the wire
   /// Name of the console in control (the sender_id of its heartbeats; with DDS Security
@@ -157,6 +161,22 @@ struct Heartbeat {
   std::uint64_t echo_seq = 0;         ///< seq of the last heartbeat received from the peer
   double echo_send_stamp_s = 0.0;     ///< t1: that heartbeat's send stamp
   double echo_receive_stamp_s = 0.0;  ///< t2: when it was received here
+};
+
+/// clickgo/link_report (console -> agent, about once a second): what the console received
+/// over the last window, for the agent to fit the video to the link; and a keyframe request.
+struct LinkReport {
+  double stamp_s = 0.0;  ///< console clock
+  std::uint64_t seq = 0;
+  double window_s = 0.0;              ///< the span the figures cover
+  std::uint32_t frames_received = 0;  ///< video samples received in the window
+  std::uint64_t first_frame_id = 0;   ///< of the window's first and last received sample
+  std::uint64_t last_frame_id = 0;
+  std::uint64_t bytes_received = 0;  ///< video payload bytes in the window
+  double delay_p50_ms = -1.0;        ///< capture to arrival, clock offset removed; <0 unknown
+  double jitter_ms = -1.0;           ///< spread of that delay (p90 - p10); <0 unknown
+  double rtt_ms = -1.0;              ///< heartbeat round trip; <0 unknown
+  bool keyframe_request = false;     ///< the console cannot decode until the next IDR
 };
 
 }  // namespace clickgo::transport

@@ -51,7 +51,7 @@ struct NodeOptions {
 /// Which topic a message type goes on (name and QoS), by message type.
 enum class TopicId {
   robots, video, robot_description, odometry, scan, nav_status, path,
-  cmd_velocity, cmd_goal, cmd_control, heartbeat,
+  cmd_velocity, cmd_goal, cmd_control, heartbeat, link_report,
 };
 /// "clickgo/robots", ...
 const char* topicName(TopicId id);
@@ -68,6 +68,7 @@ template <> struct TopicOf<CmdVelocity> { static constexpr TopicId id = TopicId:
 template <> struct TopicOf<CmdGoal> { static constexpr TopicId id = TopicId::cmd_goal; };
 template <> struct TopicOf<CmdControl> { static constexpr TopicId id = TopicId::cmd_control; };
 template <> struct TopicOf<Heartbeat> { static constexpr TopicId id = TopicId::heartbeat; };
+template <> struct TopicOf<LinkReport> { static constexpr TopicId id = TopicId::link_report; };
 
 /// Reader events. Any may be empty. Exceptions thrown by a callback are caught and logged.
 template <class M>

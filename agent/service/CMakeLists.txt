@@ -7,6 +7,7 @@ add_library(clickgo_agent_service STATIC
   src/inbox.cpp
   src/refusal_log.cpp
   src/video_encoder.cpp
+  src/video_adapter.cpp
   src/telemetry.cpp
   src/setup.cpp
   src/hardware_parts.cpp

@@ -3,7 +3,7 @@ if(NOT TARGET clickgo_agent_service)
 endif()
 # Pure parts: command line and message validation.
 add_executable(test_agent_unit test_agent_options.cpp test_validation.cpp
-  test_control_arbiter.cpp)
+  test_control_arbiter.cpp test_video_adapter.cpp)
 target_link_libraries(test_agent_unit PRIVATE clickgo::agent_service GTest::gtest_main
   clickgo_warnings)
 gtest_discover_tests(test_agent_unit DISCOVERY_TIMEOUT 60)

@@ -21,13 +21,15 @@ TEST(AgentOptions, DefaultsAndAllFlags) {
   EXPECT_FALSE(a.options->log_json);
   EXPECT_EQ(a.options->sim_noise, "ideal");
   EXPECT_EQ(a.options->sim_seed, 1u);
+  EXPECT_EQ(a.options->video_encoding, "jpeg");
+  EXPECT_EQ(a.options->video_kbps, 1000);
   EXPECT_TRUE(a.options->robot_id.empty());  // the robot's name is used
   EXPECT_NE(a.options->robot_file.find("robots/webot.yaml"), std::string::npos);
   EXPECT_NE(a.options->world_file.find("worlds/open_space.yaml"), std::string::npos);
 
   a = parse({"--robot", "r.yaml", "--world", "w.yaml", "--robot-id", "bot7", "--domain", "232",
              "--security", "/etc/sec", "--log-json", "--realtime-factor", "2.5", "--sim-noise",
-             "realistic", "--sim-seed", "42"});
+             "realistic", "--sim-seed", "42", "--video", "h264", "--video-kbps", "600"});
   ASSERT_TRUE(a.options) << a.message;
   EXPECT_EQ(a.options->robot_id, "bot7");
   EXPECT_EQ(a.options->domain_id, 232);
@@ -36,6 +38,8 @@ TEST(AgentOptions, DefaultsAndAllFlags) {
   EXPECT_DOUBLE_EQ(a.options->realtime_factor, 2.5);
   EXPECT_EQ(a.options->sim_noise, "realistic");
   EXPECT_EQ(a.options->sim_seed, 42u);
+  EXPECT_EQ(a.options->video_encoding, "h264");
+  EXPECT_EQ(a.options->video_kbps, 600);
   EXPECT_EQ(a.options->robot_file, "r.yaml");
 }
 
@@ -61,6 +65,9 @@ TEST(AgentOptions, BadUsageExits2) {
            {"--robot", "webot", "--world", "w", "--realtime-factor", "nan"},
            {"--robot", "webot", "--world", "w", "--sim-noise", "noisy"},  // not a profile
            {"--robot", "webot", "--world", "w", "--sim-seed", "-3"},
+           {"--robot", "webot", "--world", "w", "--video", "vp8"},  // not a codec
+           {"--robot", "webot", "--world", "w", "--video-kbps", "50"},
+           {"--robot", "webot", "--world", "w", "--video-kbps", "1e9"},
            {"--robot", "webot", "--world", "w", "--bogus"}}) {
     const auto a = parse(args);
     EXPECT_FALSE(a.options) << args.back();

@@ -48,6 +48,13 @@ ParsedArgs parseAgentArgs(int argc, const char* const* argv) {
       ->check(CLI::IsMember({"ideal", "realistic"}));
   app.add_option("--sim-seed", o.sim_seed, "Seed of the realistic simulator noise (default 1)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--video", o.video_encoding,
+                 "Video codec of clickgo/video: jpeg (default, for a LAN) or h264 (low-latency "
+                 "H.264 for a slow link; the agent fits its bitrate to what the consoles report)")
+      ->check(CLI::IsMember({"jpeg", "h264"}));
+  app.add_option("--video-kbps", o.video_kbps,
+                 "H.264 target bitrate in kbit/s (1000 bit/s), 100..20000 (default 1000)")
+      ->check(CLI::Range(100, 20000));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

@@ -20,6 +20,8 @@ struct AgentOptions {
   double realtime_factor = 1.0;  ///< --realtime-factor F (> 0)
   std::string sim_noise = "ideal";  ///< --sim-noise ideal|realistic (SPEC §2 profiles)
   std::uint64_t sim_seed = 1;       ///< --sim-seed S: draws the realistic noise
+  std::string video_encoding = "jpeg";  ///< --video jpeg|h264 (clickgo/video)
+  int video_kbps = 1000;                ///< --video-kbps N: H.264 target, 1000 bit/s
   // Not on the command line (tests, tools):
   bool loopback_only = false;
   double participant_lease_s = 2.0;

@@ -3,6 +3,7 @@
 add_library(clickgo_transport STATIC
   src/convert.cpp
   src/heartbeat.cpp
+  src/link_meter.cpp
   src/log.cpp
   src/node.cpp
   src/qos.cpp

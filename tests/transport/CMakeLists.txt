@@ -5,6 +5,7 @@ target_link_libraries(transport_peer PRIVATE clickgo::transport clickgo_warnings
 add_executable(test_transport
   test_exchange.cpp
   test_heartbeat.cpp
+  test_link_meter.cpp
   test_qos.cpp
   test_node.cpp
   test_process.cpp

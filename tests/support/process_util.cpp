@@ -1,7 +1,9 @@
 #include "process_util.hpp"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -51,13 +53,37 @@ Child spawn(const std::vector<std::string>& argv, const SpawnOptions& options) {
   const bool redirect = !options.stdout_file.empty() || options.quiet;
   const std::string out = options.stdout_file.empty() ? "/dev/null" : options.stdout_file;
   Child c;
+  int netns_fd = -1;
+  if (!options.netns_path.empty()) {
+    netns_fd = open(options.netns_path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (netns_fd < 0) {
+      return c;  // pid -1: no child, rather than one in the wrong namespace
+    }
+  }
+  const pid_t parent = getpid();
   c.pid = fork();
   if (c.pid == 0) {
+    if (options.die_with_parent) {
+      prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (getppid() != parent) {
+        _exit(127);  // the parent died before prctl
+      }
+    }
+    if (netns_fd >= 0 && setns(netns_fd, CLONE_NEWNET) != 0) {
+      _exit(127);
+    }
+    if (!options.stderr_file.empty()) {
+      const int fd = open(options.stderr_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd >= 0) {
+        dup2(fd, STDERR_FILENO);
+        close(fd);
+      }
+    }
     if (redirect) {
       const int fd = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       if (fd >= 0) {
         dup2(fd, STDOUT_FILENO);
-        if (options.quiet) {
+        if (options.quiet && options.stderr_file.empty()) {
           dup2(fd, STDERR_FILENO);
         }
         close(fd);
@@ -65,6 +91,9 @@ Child spawn(const std::vector<std::string>& argv, const SpawnOptions& options) {
     }
     execve(args[0], args.data(), envp.data());
     _exit(127);
+  }
+  if (netns_fd >= 0) {
+    close(netns_fd);
   }
   return c;
 }

@@ -34,6 +34,12 @@ struct SpawnOptions {
   std::string stdout_file;
   bool quiet = false;  ///< stdout and stderr to /dev/null unless stdout_file is set
   std::vector<std::pair<std::string, std::string>> env;
+  std::string stderr_file;  ///< when set, stderr goes there (whatever quiet says)
+  /// When set (e.g. /run/netns/NAME), the child joins that network namespace before exec.
+  std::string netns_path;
+  /// SIGKILL the child when the thread that spawned it ends (a test killed by ctest's timeout
+  /// leaves nothing behind).
+  bool die_with_parent = false;
 };
 Child spawn(const std::vector<std::string>& argv, const SpawnOptions& options = {});
 

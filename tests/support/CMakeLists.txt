@@ -4,3 +4,14 @@ add_library(clickgo_test_process STATIC process_util.hpp process_util.cpp temp_d
   temp_dir.cpp)
 target_include_directories(clickgo_test_process PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(clickgo_test_process PRIVATE clickgo_warnings)
+
+# The NFQUEUE delayer of the network tests (the kernel has no netem), where libnetfilter_queue
+# is installed.
+find_package(PkgConfig QUIET)
+if(PKG_CONFIG_FOUND)
+  pkg_check_modules(NETFILTER_QUEUE IMPORTED_TARGET libnetfilter_queue)
+endif()
+if(NETFILTER_QUEUE_FOUND)
+  add_executable(clickgo-test-netdelay net/netdelay.cpp)
+  target_link_libraries(clickgo-test-netdelay PRIVATE PkgConfig::NETFILTER_QUEUE clickgo_warnings)
+endif()

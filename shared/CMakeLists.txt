@@ -1,3 +1,4 @@
 clickgo_add_subdirectory_if_present(core)
 clickgo_add_subdirectory_if_present(transport)
 clickgo_add_subdirectory_if_present(tools)
+clickgo_add_subdirectory_if_present(video)

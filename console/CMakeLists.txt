@@ -14,7 +14,8 @@ set(CLICKGO_CONSOLE_HEADERS
   include/clickgo/console/main_window.hpp
   include/clickgo/console/console_app.hpp
   include/clickgo/console/status_text.hpp
-  include/clickgo/console/robot_trust.hpp)
+  include/clickgo/console/robot_trust.hpp
+  include/clickgo/console/video_pipeline.hpp)
 
 add_library(clickgo_console_lib STATIC
   ${CLICKGO_CONSOLE_HEADERS}
@@ -26,6 +27,7 @@ add_library(clickgo_console_lib STATIC
   src/view_model_overlays.cpp
   src/view_model_cursor.cpp
   src/dds_bridge.cpp
+  src/video_pipeline.cpp
   src/video_view.cpp
   src/mini_map.cpp
   src/gamepad_input.cpp
@@ -36,7 +38,7 @@ set_target_properties(clickgo_console_lib PROPERTIES AUTOMOC ON AUTORCC ON)
 target_include_directories(clickgo_console_lib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(clickgo_console_lib
-  PUBLIC Qt5::Widgets clickgo::core clickgo::transport
+  PUBLIC Qt5::Widgets clickgo::core clickgo::transport clickgo::video
   PRIVATE clickgo_warnings CLI11::CLI11 spdlog::spdlog)
 if(TARGET Qt5::Gamepad)
   target_link_libraries(clickgo_console_lib PRIVATE Qt5::Gamepad)

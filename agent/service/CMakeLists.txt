@@ -19,7 +19,7 @@ target_include_directories(clickgo_agent_service
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(clickgo_agent_service
   PUBLIC clickgo::core clickgo::transport clickgo::safety clickgo::hardware clickgo::cycle
-  PRIVATE clickgo::sim clickgo::nav clickgo::ros2 clickgo::hw CLI11::CLI11 nlohmann_json::nlohmann_json
+  PRIVATE clickgo::sim clickgo::nav clickgo::ros2 clickgo::hw clickgo::video CLI11::CLI11 nlohmann_json::nlohmann_json
           spdlog::spdlog Threads::Threads ${OpenCV_LIBS} clickgo_warnings)
 target_compile_definitions(clickgo_agent_service PRIVATE
   CLICKGO_RESOURCE_DIR="${CLICKGO_RESOURCE_DIR}")

@@ -35,6 +35,7 @@ struct DdsBridge::RobotLink {
   std::unique_ptr<transport::Writer<transport::CmdVelocity>> cmd_velocity;
   std::unique_ptr<transport::Writer<transport::CmdGoal>> cmd_goal;
   std::unique_ptr<transport::Writer<transport::CmdControl>> cmd_control;
+  std::unique_ptr<transport::Writer<transport::LinkReport>> link_report;
 
   ~RobotLink() {
     // Entities first, then the participant.
@@ -49,6 +50,7 @@ struct DdsBridge::RobotLink {
     cmd_velocity.reset();
     cmd_goal.reset();
     cmd_control.reset();
+    link_report.reset();
     node.reset();
   }
 };
@@ -119,8 +121,8 @@ void DdsBridge::onAnnouncement(const transport::RobotAnnouncement& a,
       return;
     case RobotAnnouncers::Verdict::bad_certificate:
       if (warn) {
-        emit error(tr("A program says it is robot %1 without robot %1's certificate: ignored.")
-                       .arg(id));
+        emit error(
+            tr("A program says it is robot %1 without robot %1's certificate: ignored.").arg(id));
       }
       return;
   }
@@ -177,8 +179,8 @@ void DdsBridge::disconnectRobot() {
     link_->cmd_velocity->write(zero);
   }
   link_.reset();
+  video_.reset();  // the readers are gone: nothing pushes any more
   std::lock_guard<std::mutex> lock(mutex_);
-  pending_frame_.reset();
   hb_.reset();
   own_participant_.clear();
   link_robot_id_.clear();
@@ -273,15 +275,14 @@ void DdsBridge::connectRobot(const QString& robot_id) {
       if (!take(TopicId::video, s)) {
         return;
       }
-      bool post = false;
+      std::optional<double> offset;
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        pending_frame_ = f;  // keep only the newest frame
-        pending_receive_s_ = clock_();
-        post = !decode_posted_;
-        decode_posted_ = true;
+        if (hb_.sync().valid()) {
+          offset = hb_.sync().offsetS();
+        }
       }
-      if (post) {
+      if (video_.push(f, clock_(), offset)) {
         QMetaObject::invokeMethod(this, "decodePending", Qt::QueuedConnection);
       }
     };
@@ -354,6 +355,7 @@ void DdsBridge::connectRobot(const QString& robot_id) {
     link->cmd_velocity = n.createWriter<transport::CmdVelocity>();
     link->cmd_goal = n.createWriter<transport::CmdGoal>();
     link->cmd_control = n.createWriter<transport::CmdControl>();
+    link->link_report = n.createWriter<transport::LinkReport>();
   } catch (const std::exception& e) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -370,37 +372,20 @@ void DdsBridge::connectRobot(const QString& robot_id) {
 }
 
 void DdsBridge::decodePending() {
-  std::optional<transport::VideoFrame> f;
-  double receive_s = 0.0;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    f.swap(pending_frame_);
-    receive_s = pending_receive_s_;
-    decode_posted_ = false;
+  std::string why;
+  auto shown = video_.decode(clock_(), &why);
+  if (!why.empty()) {
+    // Said once a second at most: a lost H.264 picture spoils the ones up to the next
+    // keyframe, which the next link report asks for.
+    const double now = clock_();
+    if (now - last_decode_error_s_ >= 1.0) {
+      last_decode_error_s_ = now;
+      emit error(tr("A video picture could not be decoded (%1).").arg(QString::fromStdString(why)));
+    }
   }
-  if (!f) {
-    return;
+  if (shown) {
+    emit frame(*shown);
   }
-  ShownFrame out;
-  QImage img = QImage::fromData(f->data.data(), static_cast<int>(f->data.size()), "JPG");
-  if (img.isNull()) {
-    emit error(tr("A video frame could not be decoded (frame %1).").arg(f->frame_id));
-    return;
-  }
-  if (img.format() != QImage::Format_RGB32) {
-    img = img.convertToFormat(QImage::Format_RGB32);
-  }
-  out.image = std::move(img);
-  f->data.clear();
-  f->data.shrink_to_fit();
-  if (f->width_px <= 0 || f->height_px <= 0) {
-    f->width_px = out.image.width();
-    f->height_px = out.image.height();
-  }
-  out.meta = std::move(*f);
-  out.receive_s = receive_s;
-  out.decoded_s = clock_();
-  emit frame(out);
 }
 
 void DdsBridge::sendHeartbeat() {
@@ -413,6 +398,16 @@ void DdsBridge::sendHeartbeat() {
     hb = hb_.makeHeartbeat(clock_());
   }
   link_->heartbeat_out->write(hb);
+  double rtt_s = -1.0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (hb_.sync().valid()) {
+      rtt_s = hb_.sync().rttS();
+    }
+  }
+  if (const auto report = video_.report(clock_(), rtt_s); report && link_->link_report) {
+    link_->link_report->write(*report);
+  }
 }
 
 void DdsBridge::sendGoal(const transport::CmdGoal& goal) {

@@ -17,19 +17,19 @@
 
 #include "clickgo/agent/clock.hpp"
 #include "clickgo/cycle/control_cycle.hpp"
+#include "clickgo/hardware/hardware_driver.hpp"
 #include "clickgo/nav/controller.hpp"
 #include "clickgo/safety/supervisor.hpp"
 #include "clickgo/service/control_arbiter.hpp"
 #include "clickgo/service/validation.hpp"
-#include "clickgo/hardware/hardware_driver.hpp"
 #include "clickgo/sim/simulator.hpp"
 #include "clickgo/transport/node.hpp"
 #include "inbox.hpp"
 #include "json_log.hpp"
+#include "refusal_log.hpp"
 #include "setup.hpp"
 #include "telemetry.hpp"
 #include "video_encoder.hpp"
-#include "refusal_log.hpp"
 
 namespace clickgo::service {
 namespace {
@@ -83,6 +83,7 @@ struct AgentService::Impl {
     control_r.reset();
     velocity_r.reset();
     heartbeat_r.reset();
+    link_report_r.reset();
   }
 
   /// Seconds for the log: simulated time, or seconds since the start on a real robot.
@@ -93,7 +94,11 @@ struct AgentService::Impl {
     self = node.participantId();
     robots_w = node.createWriter<transport::RobotAnnouncement>();
     video_w = node.createWriter<transport::VideoFrame>();
-    video = std::make_unique<detail::VideoEncoder>(*video_w, options.jpeg_quality);
+    detail::VideoStreamSettings vs;
+    vs.encoding = options.video_encoding;
+    vs.jpeg_quality = options.jpeg_quality;
+    vs.bitrate_kbps = options.video_kbps;
+    video = std::make_unique<detail::VideoEncoder>(*video_w, vs, steady);
     description_w = node.createWriter<transport::RobotDescription>();
     odometry_w = node.createWriter<transport::Odometry>();
     scan_w = node.createWriter<transport::Scan>();
@@ -113,6 +118,7 @@ struct AgentService::Impl {
     };
     velocity_r = node.createReader<transport::CmdVelocity>(vel_cb);
     heartbeat_r = node.createReader<transport::Heartbeat>(callbacks(transport::Heartbeat{}));
+    link_report_r = node.createReader<transport::LinkReport>(callbacks(transport::LinkReport{}));
 
     checkNoOtherAgent();
     transport::RobotDescription d;
@@ -239,7 +245,8 @@ struct AgentService::Impl {
     for (const auto& o : batch.overflow) {
       const bool limited = std::string_view(o.code) == "rate_limited";
       refuseCommand(o.topic, o.code,
-                    limited ? "more commands than the agent takes" : "this console is not in control of the robot",
+                    limited ? "more commands than the agent takes"
+                            : "this console is not in control of the robot",
                     o.from, 0, o.count);
     }
     if (batch.dropped_other > 0) {
@@ -260,6 +267,8 @@ struct AgentService::Impl {
               handleVelocity(m, in);
             } else if constexpr (std::is_same_v<T, transport::Heartbeat>) {
               arbiter.onHeartbeat(in.from, m);
+            } else if constexpr (std::is_same_v<T, transport::LinkReport>) {
+              video->onLinkReport(in.from.participant, m);
             } else if constexpr (std::is_same_v<T, detail::WriterGone>) {
               arbiter.onWriterGone(in.from);
             } else if constexpr (std::is_same_v<T, detail::DeadlineMissed>) {
@@ -439,15 +448,15 @@ struct AgentService::Impl {
       }
     }
     if (const auto& scan = in.scan) {
-      scan_w->write(detail::scanMessage(
-          *scan, wallStamp(scan->stamp_s),
-          controller.poseAt(scan->stamp_s).value_or(controller.pose())));
+      scan_w->write(
+          detail::scanMessage(*scan, wallStamp(scan->stamp_s),
+                              controller.poseAt(scan->stamp_s).value_or(controller.pose())));
     }
     if (const auto& frame = in.frame) {
-      video->submit(detail::frameMessage(
-                        *frame, wallStamp(frame->stamp_s),
-                        controller.poseAt(frame->stamp_s).value_or(controller.pose())),
-                    frame->bgr);
+      video->submit(
+          detail::frameMessage(*frame, wallStamp(frame->stamp_s),
+                               controller.poseAt(frame->stamp_s).value_or(controller.pose())),
+          frame->bgr);
     }
     const bool camera_stale = hw != nullptr && hw->cameraStale();
     if (camera_stale != last_camera_stale) {  // clicks are refused stale_frame meanwhile
@@ -617,12 +626,12 @@ struct AgentService::Impl {
   core::RobotConfig robot;
   std::unique_ptr<agent::RobotDriver> driver_owner;
   agent::RobotDriver& driver;
-  agent::SimulationControl* sim;    ///< the simulator, or nullptr on a real robot
-  hardware::HardwareDriver* hw;     ///< the real robot's streams, or nullptr in simulation
+  agent::SimulationControl* sim;     ///< the simulator, or nullptr on a real robot
+  hardware::HardwareDriver* hw;      ///< the real robot's streams, or nullptr in simulation
   const agent::Clock& sensor_clock;  ///< the driver's stamps: simulated or system time
   double start_wall_s;
   cycle::ControlCycle cycle;
-  nav::Controller& controller;      ///< cycle's
+  nav::Controller& controller;     ///< cycle's
   safety::Supervisor& supervisor;  ///< cycle's
   std::string robot_id;
   ControlArbiter arbiter;
@@ -640,6 +649,7 @@ struct AgentService::Impl {
   std::unique_ptr<transport::Reader<transport::CmdControl>> control_r;
   std::unique_ptr<transport::Reader<transport::CmdVelocity>> velocity_r;
   std::unique_ptr<transport::Reader<transport::Heartbeat>> heartbeat_r;
+  std::unique_ptr<transport::Reader<transport::LinkReport>> link_report_r;
 
   std::mutex mutex;  ///< simulator, controller, supervisor and the state below
   detail::Inbox inbox;
@@ -668,7 +678,6 @@ struct AgentService::Impl {
 
   double last_goal_received_s = 0.0, first_motion_after_goal_s = 0.0;
   bool waiting_first_motion = false;
-
 };
 
 AgentService::AgentService(const AgentOptions& options, std::ostream& log)

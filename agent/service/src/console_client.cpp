@@ -33,6 +33,7 @@ ConsoleClient::ConsoleClient(const ConsoleClientOptions& options)
   velocity_w_ = node_->createWriter<transport::CmdVelocity>();
   control_w_ = node_->createWriter<transport::CmdControl>();
   heartbeat_w_ = node_->createWriter<transport::Heartbeat>();
+  link_report_w_ = node_->createWriter<transport::LinkReport>();
 
   transport::ReaderCallbacks<transport::VideoFrame> video_cb;
   video_cb.on_data = [this](const transport::VideoFrame& f) {
@@ -47,6 +48,9 @@ ConsoleClient::ConsoleClient(const ConsoleClientOptions& options)
     video_.last_s = now;
     video_.latencies_s.push_back(now_wall - f.stamp_s);
     frame_ = f;
+    if (frame_sink_) {
+      frame_sink_(f);
+    }
     cv_.notify_all();
   };
   video_r_ = node_->createReader<transport::VideoFrame>(video_cb);
@@ -275,6 +279,15 @@ void ConsoleClient::sendControl(transport::CmdControl::Command command, const st
 
 void ConsoleClient::sendControlRaw(const transport::CmdControl& cmd) {
   control_w_->write(cmd);
+}
+
+void ConsoleClient::sendLinkReport(const transport::LinkReport& report) {
+  link_report_w_->write(report);
+}
+
+void ConsoleClient::setFrameSink(std::function<void(const transport::VideoFrame&)> sink) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  frame_sink_ = std::move(sink);
 }
 
 void ConsoleClient::startJoystick(double v_mps, double w_radps, double rate_hz) {

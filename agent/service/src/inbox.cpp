@@ -97,6 +97,14 @@ void Inbox::post(Inbound in) {
               queued = !replace(pc.velocity);
             } else if constexpr (std::is_same_v<T, transport::Heartbeat>) {
               queued = !replace(pc.heartbeat);
+            } else if constexpr (std::is_same_v<T, transport::LinkReport>) {
+              if (pc.link_report) {  // a keyframe asked for by the older one still counts
+                const auto& older =
+                    std::get<transport::LinkReport>(items_[*pc.link_report].message);
+                std::get<transport::LinkReport>(in.message).keyframe_request =
+                    m.keyframe_request || older.keyframe_request;
+              }
+              queued = !replace(pc.link_report);
             } else if constexpr (std::is_same_v<T, transport::CmdGoal>) {
               if (pc.goals >= kGoals) {
                 ++pc.goals_over;
@@ -178,9 +186,8 @@ Inbox::Batch Inbox::take() {
 
 void Inbox::wait(double timeout_s, const std::function<bool()>& stop_waiting) {
   std::unique_lock<std::mutex> lock(mutex_);
-  cv_.wait_for(lock, std::chrono::duration<double>(timeout_s > 0.0 ? timeout_s : 0.0), [&] {
-    return urgent_ || !stops_aside_.empty() || stop_waiting();
-  });
+  cv_.wait_for(lock, std::chrono::duration<double>(timeout_s > 0.0 ? timeout_s : 0.0),
+               [&] { return urgent_ || !stops_aside_.empty() || stop_waiting(); });
 }
 
 std::size_t Inbox::size() const {

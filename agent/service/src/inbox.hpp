@@ -12,10 +12,12 @@
 /// table full is kept aside and taken first. Goals, velocity and control commands (other
 /// than stop, take_control and release_control) of a console that is not in control are
 /// counted, not queued: the control thread refuses them `not_in_control` by the count.
+/// Link reports (any console, in control or not) are kept like heartbeats, newest only, with
+/// a keyframe request of a replaced report carried over.
 
 #include <condition_variable>
-#include <functional>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -41,7 +43,7 @@ struct Rejected {
 
 struct Inbound {
   std::variant<transport::CmdGoal, transport::CmdControl, transport::CmdVelocity,
-               transport::Heartbeat, WriterGone, DeadlineMissed, Rejected>
+               transport::Heartbeat, transport::LinkReport, WriterGone, DeadlineMissed, Rejected>
       message;
   transport::Sender from;
   double received_steady_s = 0.0;
@@ -94,7 +96,7 @@ class Inbox {
 
  private:
   struct PerConsole {
-    std::optional<std::size_t> velocity, heartbeat, stop;  ///< index in items_
+    std::optional<std::size_t> velocity, heartbeat, link_report, stop;  ///< index in items_
     std::size_t goals = 0, controls = 0, rejected = 0;
     bool writer_gone = false;
     bool take_queued = false;  ///< a take_control is queued: what follows is not counted
@@ -123,8 +125,7 @@ class Inbox {
 /// heartbeat reader also hears its heartbeat writer).
 template <class M>
 transport::ReaderCallbacks<M> inboxCallbacks(Inbox& inbox, const std::string& self,
-                                             const agent::Clock& steady,
-                                             const agent::Clock& wall) {
+                                             const agent::Clock& steady, const agent::Clock& wall) {
   transport::ReaderCallbacks<M> cb;
   const char* topic = transport::topicName(transport::TopicOf<M>::id);
   cb.on_sample = [&inbox, self, &steady, &wall](const M& m, const transport::Sender& from) {

@@ -176,6 +176,7 @@ std::string normalEncoding(const std::string& raw) {
 
 void toIdl(const VideoFrame& in, m::VideoFrame* out) {
   out->frame_id(in.frame_id);
+  out->seq(in.seq);
   out->stamp_s(in.stamp_s);
   out->width_px(in.width_px);
   out->height_px(in.height_px);
@@ -184,10 +185,12 @@ void toIdl(const VideoFrame& in, m::VideoFrame* out) {
   out->data(in.data);
   out->joints_deg(toIdl(in.joints_deg));
   out->odom_pose(toIdl(in.odom_pose));
+  setText(out->video_note(), in.video_note);
 }
 
 void fromIdl(const m::VideoFrame& in, VideoFrame* out) {
   out->frame_id = in.frame_id();
+  out->seq = in.seq();
   out->stamp_s = in.stamp_s();
   out->width_px = in.width_px();
   out->height_px = in.height_px();
@@ -196,6 +199,7 @@ void fromIdl(const m::VideoFrame& in, VideoFrame* out) {
   out->data = in.data();
   out->joints_deg = fromIdl(in.joints_deg());
   out->odom_pose = fromIdl(in.odom_pose());
+  out->video_note = text(in.video_note());
 }
 
 bool withinLimits(const m::VideoFrame& in, std::string* why) {

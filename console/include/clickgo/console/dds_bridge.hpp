@@ -26,6 +26,7 @@
 
 #include "clickgo/console/robot_trust.hpp"
 #include "clickgo/console/shown_frame.hpp"
+#include "clickgo/console/video_pipeline.hpp"
 #include "clickgo/transport/heartbeat.hpp"
 #include "clickgo/transport/messages.hpp"
 
@@ -131,10 +132,9 @@ class DdsBridge : public QObject {
 
   std::string participant_name_;  ///< of the DDS participants (unique per process)
 
+  VideoPipeline video_;  ///< thread-safe where it says so
+  double last_decode_error_s_ = -1e9;  ///< bridge thread
   mutable std::mutex mutex_;  // guards the fields below (written by DDS threads)
-  std::optional<transport::VideoFrame> pending_frame_;
-  double pending_receive_s_ = 0.0;
-  bool decode_posted_ = false;
   transport::HeartbeatExchange hb_;
   /// (seq, send stamp) of our recent heartbeats: the robot answers every console, and only
   /// its answers to ours go into hb_.
@@ -144,7 +144,7 @@ class DdsBridge : public QObject {
   /// Descriptions heard in the robot's partition before its announcement, by participant.
   std::map<std::string, transport::RobotDescription> pending_descriptions_;
   static constexpr std::size_t kPendingKept = 8;
-  static constexpr std::size_t kTopics = 11;
+  static constexpr std::size_t kTopics = 12;
   std::array<std::uint64_t, kTopics> ignored_{};
   std::array<double, kTopics> ignored_reported_s_{};
 };

@@ -69,6 +69,8 @@ class ConsoleClient {
   bool inControl() const;
   VideoStats videoStats() const;
   void resetVideoStats();
+  /// @brief Called with every video sample as it arrives (on a DDS thread); empty: none.
+  void setFrameSink(std::function<void(const transport::VideoFrame&)> sink);
 
   // ----- commands (stamped now on the system clock) -----
   void sendGoal(std::uint64_t goal_id, std::uint64_t frame_id, double u_px, double v_px,
@@ -79,6 +81,7 @@ class ConsoleClient {
   void sendControl(transport::CmdControl::Command command, const std::string& mode = {},
                    const core::JointValues& joints = {});
   void sendControlRaw(const transport::CmdControl& cmd);
+  void sendLinkReport(const transport::LinkReport& report);
   /// @brief Streams (v, w) with the deadman held at rate_hz until stopJoystick().
   void startJoystick(double v_mps, double w_radps, double rate_hz = 20.0);
   void stopJoystick();
@@ -96,6 +99,7 @@ class ConsoleClient {
   std::unique_ptr<transport::Writer<transport::CmdVelocity>> velocity_w_;
   std::unique_ptr<transport::Writer<transport::CmdControl>> control_w_;
   std::unique_ptr<transport::Writer<transport::Heartbeat>> heartbeat_w_;
+  std::unique_ptr<transport::Writer<transport::LinkReport>> link_report_w_;
   std::unique_ptr<transport::Reader<transport::VideoFrame>> video_r_;
   std::unique_ptr<transport::Reader<transport::RobotDescription>> description_r_;
   std::unique_ptr<transport::Reader<transport::NavStatus>> status_r_;
@@ -109,6 +113,7 @@ class ConsoleClient {
   std::vector<transport::NavStatus> statuses_;
   std::set<std::string> announced_, gone_;
   VideoStats video_;
+  std::function<void(const transport::VideoFrame&)> frame_sink_;
   transport::HeartbeatExchange exchange_;
   std::string robot_participant_;  ///< the announcer of options_.robot_id
   bool robot_heard_ = false, took_control_ = false;

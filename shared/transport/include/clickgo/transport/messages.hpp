@@ -46,6 +46,7 @@ struct RobotAnnouncement {
 /// clickgo/video: one picture with what is needed to project a click on it.
 struct VideoFrame {
   std::uint64_t frame_id = 0;
+  std::uint64_t seq = 0;  ///< samples published, from 1: a gap is a sample lost on the way
   double stamp_s = 0.0;  ///< capture time
   int width_px = 0;
   int height_px = 0;
@@ -56,6 +57,8 @@ struct VideoFrame {
   std::vector<std::uint8_t> data;
   core::JointValues joints_deg;  ///< camera joints at capture
   core::Pose2D odom_pose;        ///< odometry pose of the base at capture
+  /// Empty at full quality; else how the agent fits the video to the link and why.
+  std::string video_note;
 };
 
 /// clickgo/robot_description: the robot file's content.

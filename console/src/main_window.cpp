@@ -324,9 +324,17 @@ QString MainWindow::videoText() const {
                               : tr("Video: waiting…");
   }
   const auto lat = model_->videoLatencyS();
-  return tr("Video: %1 frames/s, delay %2")
-      .arg(model_->videoRateHz(), 0, 'f', 0)
-      .arg(lat ? formatMilliseconds(*lat).toHtmlEscaped() : tr("(clock not synced yet)"));
+  QString t =
+      tr("Video: %1 frames/s, %2 kbit/s, delay %3")
+          .arg(model_->videoRateHz(), 0, 'f', 0)
+          .arg(model_->videoKbps(), 0, 'f', 0)
+          .arg(lat ? formatMilliseconds(*lat).toHtmlEscaped() : tr("(clock not synced yet)"));
+  if (const QString note = model_->videoNote(); !note.isEmpty()) {
+    // The robot lowered the video to fit a slow link: say how and why.
+    t += QStringLiteral("<br>") +
+         tr("Reduced to fit the link: %1").arg(breakableText(note).toHtmlEscaped());
+  }
+  return t;
 }
 
 QString MainWindow::navText() const {
@@ -398,10 +406,9 @@ void MainWindow::refresh() {
   take_control_button_->setEnabled(c == ControlState::watching || c == ControlState::free);
   const QString ignored = model_->ignoredText();
   ignored_label_->setVisible(!ignored.isEmpty());
-  ignored_label_->setText(ignored.isEmpty()
-                              ? QString()
-                              : QStringLiteral("<font color='#b00000'>%1</font>")
-                                    .arg(breakableText(ignored).toHtmlEscaped()));
+  ignored_label_->setText(ignored.isEmpty() ? QString()
+                                            : QStringLiteral("<font color='#b00000'>%1</font>")
+                                                  .arg(breakableText(ignored).toHtmlEscaped()));
   rebuildPicker();
   const QString id = model_->connectedRobotId();
   setWindowTitle(id.isEmpty() ? tr("ClickGo console") : tr("ClickGo console — %1").arg(id));

@@ -57,6 +57,7 @@ std::optional<ShownFrame> VideoPipeline::decode(double now_s, std::string* error
   std::optional<cv::Mat> picture;
   std::uint64_t decoded = 0, failed = 0;
   bool h264 = false;
+  std::size_t batch_bytes = 0;
   for (Queued& q : work) {
     if (q.after_gap) {
       decoder_.reset();
@@ -78,6 +79,7 @@ std::optional<ShownFrame> VideoPipeline::decode(double now_s, std::string* error
       continue;
     }
     ++decoded;
+    batch_bytes += q.frame.data.size();
     picture = std::move(bgr);
     ShownFrame out;
     q.frame.data.clear();
@@ -98,6 +100,7 @@ std::optional<ShownFrame> VideoPipeline::decode(double now_s, std::string* error
     }
     shown->image = std::move(img);
     shown->decoded_s = now_s;
+    shown->bytes = batch_bytes;
   }
   std::lock_guard<std::mutex> lock(mutex_);
   counters_.decoded += decoded;

@@ -80,6 +80,26 @@ std::optional<double> ConsoleViewModel::videoLatencyS() const {
   return v[v.size() / 2];
 }
 
+double ConsoleViewModel::videoKbps() const {
+  const double now = clock_();
+  std::size_t bytes = 0;
+  for (const auto& [t, b] : frame_bytes_) {
+    bytes += now - t <= 2.0 ? b : 0;
+  }
+  return 8.0 * static_cast<double>(bytes) / 2.0 / 1000.0;
+}
+
+QString ConsoleViewModel::videoNote() const {
+  return has_frame_ ? QString::fromStdString(frame_.meta.video_note) : QString();
+}
+
+std::optional<double> ConsoleViewModel::frameAgeS() const {
+  if (!has_frame_ || !link_valid_) {
+    return std::nullopt;
+  }
+  return clock_() + link_.offset_s - frame_.meta.stamp_s;
+}
+
 bool ConsoleViewModel::goalActive() const {
   return has_nav_ && core::isGoalPending(nav_.state);
 }
@@ -185,19 +205,18 @@ void ConsoleViewModel::controlChanged(ControlState before) {
     released_ = false;
     postNotice(tr("You are driving %1.").arg(robot_id_));
     // The robot keeps its own mode across a change of hands: bring it to the one shown here.
-    const Mode robot_mode =
-        nav_.mode == core::ControlMode::joystick ? Mode::joystick : Mode::click;
+    const Mode robot_mode = nav_.mode == core::ControlMode::joystick ? Mode::joystick : Mode::click;
     if (robot_mode != mode_) {
       sendControl(transport::CmdControl::Command::set_mode, modeName(mode_));
     }
   } else if (before == ControlState::driving) {
     drive_.releaseAll();  // held keys no longer drive (and send nothing: not in control)
     if (!released_) {
-      postNotice(after == ControlState::watching
-                     ? tr("%1 took control: you are watching now.")
-                           .arg(nav_.controller_id.empty() ? tr("Another console")
-                                                           : controllerName())
-                     : tr("You are no longer driving: press Take control to drive."));
+      postNotice(
+          after == ControlState::watching
+              ? tr("%1 took control: you are watching now.")
+                    .arg(nav_.controller_id.empty() ? tr("Another console") : controllerName())
+              : tr("You are no longer driving: press Take control to drive."));
     }
   }
 }
@@ -297,6 +316,10 @@ void ConsoleViewModel::onFrame(const ShownFrame& f) {
   frame_times_s_.push_back(now);
   while (!frame_times_s_.empty() && now - frame_times_s_.front() > 2.0) {
     frame_times_s_.pop_front();
+  }
+  frame_bytes_.emplace_back(now, f.bytes);
+  while (!frame_bytes_.empty() && now - frame_bytes_.front().first > 2.0) {
+    frame_bytes_.pop_front();
   }
   if (joints_cmd_.empty()) {
     joints_cmd_ = f.meta.joints_deg;
@@ -453,6 +476,12 @@ bool ConsoleViewModel::clicksAllowed() {
   }
   if (videoLost() || !has_robot_) {
     postNotice(tr("The video is frozen: the click was ignored."));
+    return false;
+  }
+  if (const auto age = frameAgeS(); age && *age > options_.max_click_age_s) {
+    postNotice(tr("The picture is %1 s old (a slow link): the click was ignored. Wait for the "
+                  "video to catch up.")
+                   .arg(*age, 0, 'f', 1));
     return false;
   }
   return mayDrive();

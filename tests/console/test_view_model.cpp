@@ -124,6 +124,41 @@ TEST(ViewModel, LostLinkOrVideoRefusesClicksAndShowsBanner) {
   EXPECT_TRUE(r.vm.clickAt(px));
 }
 
+TEST(ViewModel, AClickOnAPictureTooOldIsRefusedWithItsAge) {
+  Rig r;
+  QSignalSpy goals(&r.vm, &ConsoleViewModel::goalCommand);
+  const core::Pixel px = r.pixelOf(2.0, 0.0);
+  // The pictures keep coming, but each was captured 2 s before it arrived (a slow link).
+  r.t_s += 0.1;
+  r.vm.onHeartbeat(false, 0, 0);
+  ShownFrame late = test::makeFrame(r.robot, 2, r.t_s - 2.0);
+  late.receive_s = late.decoded_s = r.t_s;
+  r.vm.onFrame(late);
+  ASSERT_TRUE(r.vm.frameAgeS());
+  EXPECT_NEAR(*r.vm.frameAgeS(), 2.0, 1e-9);
+  EXPECT_FALSE(r.vm.videoLost()) << "the video is live, only late";
+  EXPECT_FALSE(r.vm.clickAt(px));
+  EXPECT_TRUE(r.vm.lastNotice().contains("2.0 s old")) << r.vm.lastNotice().toStdString();
+  EXPECT_EQ(goals.count(), 0);
+  // Fresh again: the click goes.
+  r.advance(0.1);
+  EXPECT_TRUE(r.vm.clickAt(r.pixelOf(2.0, 0.0)));
+  EXPECT_EQ(goals.count(), 1);
+}
+
+TEST(ViewModel, VideoBitrateAndTheRobotsNoteAreShown) {
+  Rig r;
+  for (int i = 0; i < 30; ++i) {
+    r.t_s += 1.0 / 30.0;
+    ShownFrame f = test::makeFrame(r.robot, 10 + i, r.t_s);
+    f.bytes = 4000;  // 30 a second: 960 kbit/s
+    f.meta.video_note = "450 kbit/s, 20 fps, 640x480: loss 12 %";
+    r.vm.onFrame(f);
+  }
+  EXPECT_NEAR(r.vm.videoKbps(), 480.0, 20.0) << "over the last two seconds";
+  EXPECT_TRUE(r.vm.videoNote().contains("loss 12 %"));
+}
+
 TEST(ViewModel, JoystickKeysCancelAGoalAndSwitchMode) {
   Rig r;
   auto ns = test::drivingStatus(core::NavState::navigating);

@@ -15,6 +15,7 @@ struct ShownFrame {
   QImage image;
   double receive_s = 0.0;  ///< console clock when the sample arrived
   double decoded_s = 0.0;  ///< console clock when decoding finished
+  std::size_t bytes = 0;   ///< encoded bytes of the samples decoded with this one (bitrate)
 };
 
 }  // namespace clickgo::console

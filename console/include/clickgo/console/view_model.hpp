@@ -46,8 +46,11 @@ enum class ControlState {
 const char* modeName(Mode m);
 
 struct ViewModelOptions {
-  double link_lost_s = 1.0;    ///< no heartbeat for this long -> link lost
-  double video_lost_s = 1.0;   ///< no frame for this long -> video lost
+  double link_lost_s = 1.0;   ///< no heartbeat for this long -> link lost
+  double video_lost_s = 1.0;  ///< no frame for this long -> video lost
+  /// A click on a picture older than this (capture to now) is refused: what it shows is
+  /// no longer where the robot is.
+  double max_click_age_s = 1.5;
   double tilt_step_deg = 5.0;  ///< Page Up / Page Down step
   double drag_min_m = 0.15;    ///< a drag shorter than this on the floor sets no heading
   double path_half_width_m = 0.12;
@@ -122,6 +125,13 @@ class ConsoleViewModel : public QObject {
   double videoRateHz() const;
   /// @brief Median glass-to-glass latency of recent painted frames (nullopt until synced).
   std::optional<double> videoLatencyS() const;
+  /// @brief Video bitrate received over the last two seconds, kbit/s.
+  double videoKbps() const;
+  /// @brief How the robot reduced the video to fit the link (empty at full quality).
+  QString videoNote() const;
+  /// @brief Age of the shown picture (capture to now, clock offset removed); nullopt before
+  /// the clocks are synchronised.
+  std::optional<double> frameAgeS() const;
   const transport::NavStatus& navStatus() const { return nav_; }
   bool hasNavStatus() const { return has_nav_; }
   bool goalActive() const;
@@ -324,10 +334,10 @@ class ConsoleViewModel : public QObject {
   core::JointValues joints_cmd_;
 
   QString own_participant_;
-  bool auto_take_decided_ = false;  ///< the take-control-by-itself decision was made
-  bool released_ = false;           ///< release_control sent: nothing more to send
-  bool gamepad_deadman_ = false;    ///< last deadman state seen (a notice per press)
-  double last_sent_s_ = -1e300;     ///< when this console last sent a command
+  bool auto_take_decided_ = false;            ///< the take-control-by-itself decision was made
+  bool released_ = false;                     ///< release_control sent: nothing more to send
+  bool gamepad_deadman_ = false;              ///< last deadman state seen (a notice per press)
+  double last_sent_s_ = -1e300;               ///< when this console last sent a command
   std::map<QString, double> ignored_topics_;  ///< topic -> when last reported
 
   double last_heartbeat_s_ = -1.0;
@@ -337,6 +347,7 @@ class ConsoleViewModel : public QObject {
   LinkState last_link_state_ = LinkState::waiting;
   bool last_video_lost_ = false;
   std::deque<double> frame_times_s_;
+  std::deque<std::pair<double, std::size_t>> frame_bytes_;  ///< (arrival, bytes), 2 s
   std::deque<double> latencies_s_;
   QString notice_;
   double notice_s_ = -1.0;

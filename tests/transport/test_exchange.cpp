@@ -138,7 +138,11 @@ TEST(Limits, ImplausibleLinkReportsAreNotSent) {
   auto w = console.createWriter<LinkReport>();
   LinkReport r;
   r.window_s = 1.0;
+  r.stamp_s = 1766300000.0;  // the system clock
   EXPECT_TRUE(w->write(r));
+  r.stamp_s = std::nan("");
+  EXPECT_FALSE(w->write(r));
+  r.stamp_s = 1766300000.0;
   r.delay_p50_ms = std::nan("");
   EXPECT_FALSE(w->write(r));
   r.delay_p50_ms = 10.0;

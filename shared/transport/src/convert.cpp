@@ -571,12 +571,18 @@ void fromIdl(const m::LinkReport& in, LinkReport* out) {
 }
 
 bool withinLimits(const m::LinkReport& in, std::string* why) {
-  // Figures the agent computes with: finite, not negative except the -1 of "unknown".
-  const double figures[] = {in.stamp_s(), in.window_s(), in.delay_p50_ms(), in.jitter_ms(),
-                            in.rtt_ms()};
-  const char* names[] = {"stamp_s", "window_s", "delay_p50_ms", "jitter_ms", "rtt_ms"};
+  if (!std::isfinite(in.stamp_s())) {  // the console's system clock: any finite value
+    if (why != nullptr) {
+      *why = "stamp_s is not a finite number";
+    }
+    return false;
+  }
+  // Figures the agent computes with: finite, not negative except the -1 of "unknown", and
+  // below 1e7 (ms: about 3 hours).
+  const double figures[] = {in.window_s(), in.delay_p50_ms(), in.jitter_ms(), in.rtt_ms()};
+  const char* names[] = {"window_s", "delay_p50_ms", "jitter_ms", "rtt_ms"};
   for (std::size_t i = 0; i < std::size(figures); ++i) {
-    if (!std::isfinite(figures[i]) || figures[i] < -1.0 || figures[i] > 1e9) {
+    if (!std::isfinite(figures[i]) || figures[i] < -1.0 || figures[i] > 1e7) {
       if (why != nullptr) {
         *why = std::string(names[i]) + " is not a plausible figure";
       }

@@ -8,7 +8,6 @@
 #include <QIcon>
 #include <QTextStream>
 #include <QTimer>
-
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -20,6 +19,7 @@
 #include "clickgo/console/gamepad_input.hpp"
 #include "clickgo/console/main_window.hpp"
 #include "clickgo/console/view_model.hpp"
+#include "clickgo/core/version.hpp"
 #include "clickgo/transport/shutdown.hpp"
 
 // Resources of a static library are registered by hand (outside any namespace).
@@ -89,6 +89,12 @@ int runConsole(int argc, char** argv) {
   // Qt's X11 platform takes "-name NAME" (and so "--name NAME") for itself and removes it:
   // keep ours before QApplication sees the arguments.
   const auto name_argument = consoleNameArgument(argc, argv);
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--version") {  // no display needed for that
+      std::printf("%s\n", core::versionLine("clickgo-console").c_str());
+      return 0;
+    }
+  }
   QApplication app(argc, argv);  // removes Qt's own arguments (-platform, ...)
   QApplication::setOrganizationName("ClickGo");
   QApplication::setApplicationName("clickgo-console");
@@ -99,6 +105,7 @@ int runConsole(int argc, char** argv) {
   QApplication::setFont(font);
 
   CLI::App cli{"ClickGo operator console"};
+  cli.set_version_flag("--version", clickgo::core::versionLine("clickgo-console"));
   std::string robot_id;
   int domain = 0;
   std::string security;

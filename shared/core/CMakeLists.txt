@@ -1,5 +1,7 @@
 # clickgo::core — the geometry core and configuration (pure C++: Eigen, yaml-cpp; no Qt/DDS).
+configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
 add_library(clickgo_core STATIC
+  ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
   src/types.cpp
   src/camera_model.cpp
   src/kinematics.cpp

@@ -3,6 +3,7 @@
 
 #include <vector>
 
+#include "clickgo/core/version.hpp"
 #include "clickgo/service/agent_options.hpp"
 
 namespace clickgo::service {
@@ -74,6 +75,14 @@ TEST(AgentOptions, BadUsageExits2) {
     EXPECT_EQ(a.exit_code, 2) << args.back();
     EXPECT_FALSE(a.message.empty());
   }
+}
+
+TEST(AgentOptions, VersionExits0WithTheVersion) {
+  const auto a = parse({"--version"});
+  EXPECT_FALSE(a.options);
+  EXPECT_EQ(a.exit_code, 0);
+  EXPECT_EQ(a.message.rfind("clickgo-agent ", 0), 0u) << a.message;
+  EXPECT_NE(a.message.find(clickgo::core::versionString()), std::string::npos) << a.message;
 }
 
 TEST(AgentOptions, HelpExits0) {

@@ -13,11 +13,13 @@
 #include "clickgo/bench/runner.hpp"
 #include "clickgo/bench/suite.hpp"
 #include "clickgo/core/robot_config.hpp"
+#include "clickgo/core/version.hpp"
 #include "clickgo/sim/world.hpp"
 
 int main(int argc, char** argv) {
   using namespace clickgo;
   CLI::App app{"clickgo-bench: ClickGo on the paper's experiments, in the simulator"};
+  app.set_version_flag("--version", clickgo::core::versionLine("clickgo-bench"));
   std::string world_file, scenario,
       robot_file = std::string(CLICKGO_RESOURCES) + "/robots/webot.yaml";
   std::string noise = "ideal", json_out;

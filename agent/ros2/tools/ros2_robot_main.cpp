@@ -12,6 +12,7 @@
 #include <string>
 
 #include "clickgo/core/robot_config.hpp"
+#include "clickgo/core/version.hpp"
 #include "clickgo/ros2/sim_robot.hpp"
 
 namespace {
@@ -23,6 +24,7 @@ void onSignal(int /*sig*/) {
 
 int main(int argc, char** argv) {
   CLI::App app{"clickgo-ros2-robot: the ClickGo simulator served as a ROS 2 robot"};
+  app.set_version_flag("--version", clickgo::core::versionLine("clickgo-ros2-robot"));
   clickgo::ros2::Ros2SimRobotOptions o;
   o.ros2.participant_name = "clickgo_ros2_robot";
   app.add_option("--robot", o.robot_file, "robot file")->required();

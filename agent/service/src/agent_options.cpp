@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "clickgo/core/version.hpp"
+
 namespace clickgo::service {
 
 std::string resourceDir() {
@@ -31,6 +33,7 @@ ParsedArgs parseAgentArgs(int argc, const char* const* argv) {
   ParsedArgs result;
   AgentOptions o;
   CLI::App app{"clickgo-agent: the ClickGo robot service (simulator or hardware)", "clickgo-agent"};
+  app.set_version_flag("--version", clickgo::core::versionLine("clickgo-agent"));
   app.add_option("--robot", o.robot_file, "Robot file (YAML, SPEC §1)")->required();
   auto* world = app.add_option("--world", o.world_file, "World file: run the built-in simulator");
   auto* hardware = app.add_option("--hardware", o.hardware_file, "Hardware file: a real robot");
@@ -59,6 +62,10 @@ ParsedArgs parseAgentArgs(int argc, const char* const* argv) {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
     result.message = app.help();
+    result.exit_code = 0;
+    return result;
+  } catch (const CLI::CallForVersion& e) {
+    result.message = e.what();
     result.exit_code = 0;
     return result;
   } catch (const CLI::ParseError& e) {

@@ -63,6 +63,13 @@ ConsoleClient::ConsoleClient(const ConsoleClientOptions& options)
   };
   description_r_ = node_->createReader<transport::RobotDescription>(description_cb);
 
+  transport::ReaderCallbacks<transport::Odometry> odometry_cb;
+  odometry_cb.on_data = [this](const transport::Odometry& o) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    odometry_ = o;
+  };
+  odometry_r_ = node_->createReader<transport::Odometry>(odometry_cb);
+
   transport::ReaderCallbacks<transport::NavStatus> status_cb;
   status_cb.on_data = [this](const transport::NavStatus& s) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -117,6 +124,7 @@ ConsoleClient::~ConsoleClient() {
   robots_r_.reset();
   heartbeat_r_.reset();
   status_r_.reset();
+  odometry_r_.reset();
   description_r_.reset();
   video_r_.reset();
   node_.reset();
@@ -190,6 +198,11 @@ std::optional<transport::NavStatus> ConsoleClient::latestStatus() const {
     return std::nullopt;
   }
   return statuses_.back();
+}
+
+std::optional<transport::Odometry> ConsoleClient::latestOdometry() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return odometry_;
 }
 
 bool ConsoleClient::robotAnnounced(const std::string& robot_id) const {

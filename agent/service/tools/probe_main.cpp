@@ -45,6 +45,7 @@
 #include "clickgo/core/hardware_config.hpp"
 #include "clickgo/core/projection.hpp"
 #include "clickgo/core/robot_config.hpp"
+#include "clickgo/core/version.hpp"
 #include "clickgo/ros2/sim_robot.hpp"
 #include "clickgo/service/agent_service.hpp"
 #include "clickgo/service/console_client.hpp"
@@ -650,6 +651,7 @@ int main(int argc, char** argv) {
   double flood_rate = 20000.0, flood_seconds = 3.0;
   std::string worker_robot_id;
   CLI::App app{"clickgo-agent-probe: the agent's latency, CPU, memory and video figures"};
+  app.set_version_flag("--version", clickgo::core::versionLine("clickgo-agent-probe"));
   app.add_option("--robot", robot, "Robot file or preset name");
   app.add_option("--world", world, "World file or name");
   app.add_option("--seconds", seconds, "Measurement window of the process phase")

@@ -17,6 +17,7 @@
 
 #include "calibration.hpp"
 #include "clickgo/core/robot_config.hpp"
+#include "clickgo/core/version.hpp"
 
 namespace clickgo::tools {
 namespace {
@@ -104,6 +105,7 @@ int Cli::parse(int argc, char** argv) {
       "the ROS camera_info YAML a robot file's camera.calibration names (SPEC §1). Exit codes: "
       "0 ok, 2 bad usage, unusable pictures or a degenerate result, 1 output not written.",
       "clickgo-calibrate"};
+  app.set_version_flag("--version", clickgo::core::versionLine("clickgo-calibrate"));
   app.add_option("--board", o_.board_text,
                  "inner corners COLSxROWS, e.g. 9x6 for a board of 10x7 squares")
       ->required();
@@ -131,6 +133,9 @@ int Cli::parse(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
     std::fprintf(out_, "%s", app.help().c_str());
+    return kCalibrateOk;
+  } catch (const CLI::CallForVersion& e) {
+    std::fprintf(out_, "%s\n", e.what());
     return kCalibrateOk;
   } catch (const CLI::ParseError& e) {
     std::fprintf(err_, "clickgo-calibrate: %s\nRun with --help for usage.\n", e.what());

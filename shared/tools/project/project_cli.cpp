@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "clickgo/core/robot_config.hpp"
+#include "clickgo/core/version.hpp"
 
 namespace clickgo::tools {
 namespace {
@@ -56,6 +57,7 @@ int runProjectCli(int argc, char** argv, std::FILE* in, std::FILE* out, std::FIL
       "clickgo-project: pixel -> floor and floor -> pixel through a robot's camera model and "
       "kinematic chain (SPEC §1). Exit codes: 0 ok, 3 refused, 2 bad usage or configuration.",
       "clickgo-project"};
+  app.set_version_flag("--version", clickgo::core::versionLine("clickgo-project"));
   std::string robot_file;
   std::vector<std::string> joint_args;
   std::vector<double> pixel;
@@ -78,6 +80,9 @@ int runProjectCli(int argc, char** argv, std::FILE* in, std::FILE* out, std::FIL
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
     std::fprintf(out, "%s", app.help().c_str());
+    return kExitOk;
+  } catch (const CLI::CallForVersion& e) {
+    std::fprintf(out, "%s\n", e.what());
     return kExitOk;
   } catch (const CLI::ParseError& e) {
     std::fprintf(err, "clickgo-project: %s\n", e.what());

@@ -57,6 +57,8 @@ class ConsoleClient {
   bool waitForStatus(const std::function<bool(const transport::NavStatus&)>& pred, double timeout_s,
                      transport::NavStatus* status = nullptr);
   std::optional<transport::NavStatus> latestStatus() const;
+  /// @brief The newest clickgo/odometry sample, if any.
+  std::optional<transport::Odometry> latestOdometry() const;
   /// @brief True once the announcement of robot_id was seen (and not gone since).
   bool robotAnnounced(const std::string& robot_id) const;
   /// @brief True once the announcement of robot_id went away after being seen.
@@ -103,6 +105,7 @@ class ConsoleClient {
   std::unique_ptr<transport::Reader<transport::VideoFrame>> video_r_;
   std::unique_ptr<transport::Reader<transport::RobotDescription>> description_r_;
   std::unique_ptr<transport::Reader<transport::NavStatus>> status_r_;
+  std::unique_ptr<transport::Reader<transport::Odometry>> odometry_r_;
   std::unique_ptr<transport::Reader<transport::RobotAnnouncement>> robots_r_;
   std::unique_ptr<transport::Reader<transport::Heartbeat>> heartbeat_r_;
 
@@ -110,6 +113,7 @@ class ConsoleClient {
   std::condition_variable cv_;
   std::optional<transport::VideoFrame> frame_;
   std::optional<transport::RobotDescription> description_;
+  std::optional<transport::Odometry> odometry_;
   std::vector<transport::NavStatus> statuses_;
   std::set<std::string> announced_, gone_;
   VideoStats video_;

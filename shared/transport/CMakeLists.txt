@@ -3,17 +3,19 @@
 add_library(clickgo_transport STATIC
   src/convert.cpp
   src/heartbeat.cpp
+  src/link_profile.cpp
   src/log.cpp
   src/node.cpp
   src/qos.cpp
-  src/shutdown.cpp)
+  src/shutdown.cpp
+  src/wan_qos.cpp)
 add_library(clickgo::transport ALIAS clickgo_transport)
 target_include_directories(clickgo_transport
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(clickgo_transport
   PUBLIC clickgo::core
-  PRIVATE clickgo_idl clickgo::fastdds spdlog::spdlog Threads::Threads clickgo_warnings)
+  PRIVATE clickgo_idl clickgo::fastdds spdlog::spdlog yaml-cpp Threads::Threads clickgo_warnings)
 
 # clickgo::fastdds — what every Fast DDS user of a process needs once (the transport here,
 # the ROS 2 drivers of agent/ros2): its public header has no Fast DDS header.

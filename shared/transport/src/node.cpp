@@ -199,6 +199,7 @@ struct NodeCore {
   dds::Subscriber* subscribers[2] = {nullptr, nullptr};
   std::map<TopicId, dds::Topic*> topics;
   SubjectBook subjects;   ///< participant listener; outlives the participant
+  LinkResources link;     ///< what the link holds while the participant lives
   std::string self;       ///< this participant's GUID prefix
 
   Sender senderOf(const dds::InstanceHandle_t& writer) const {
@@ -524,7 +525,7 @@ class NodeImpl {
     validate(options);
     fastdds::prepareProcess();
     core_->options = options;
-    const dds::DomainParticipantQos qos = participantQos(options);  // may throw (security)
+    const dds::DomainParticipantQos qos = participantQos(options, &core_->link);  // may throw
     core_->participant = dds::DomainParticipantFactory::get_instance()->create_participant(
         static_cast<dds::DomainId_t>(options.domain_id), qos, &core_->subjects,
         dds::StatusMask::none());
@@ -533,7 +534,8 @@ class NodeImpl {
           "cannot create the DDS participant on domain " + std::to_string(options.domain_id) +
           (options.security_dir.empty()
                ? std::string()
-               : " (were the security files of " + options.security_dir + " accepted?)"));
+               : " (were the security files of " + options.security_dir + " accepted?)") +
+          linkHint(options));
     }
     core_->self = prefixHex(core_->participant->guid().guidPrefix);
     core_->alive = true;

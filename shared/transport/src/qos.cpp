@@ -160,6 +160,27 @@ void addSecurity(const std::string& security_dir, dds::DomainParticipantQos* pq)
   add("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 }
 
+/// UDP + shared memory, multicast discovery: the LAN link of before (link udp).
+void addLanTransports(const NodeOptions& options, dds::DomainParticipantQos* pq) {
+  namespace rtps = eprosima::fastdds::rtps;
+  pq->transport().use_builtin_transports = false;
+  auto shm = std::make_shared<rtps::SharedMemTransportDescriptor>();
+  shm->segment_size(TransportSizes::kShmSegmentBytes);
+  shm->max_message_size(TransportSizes::kShmMaxMessageBytes);
+  auto udp = std::make_shared<rtps::UDPv4TransportDescriptor>();
+  // Capped by net.core.{r,w}mem_max; large video frames need more than the 212 KB default.
+  udp->sendBufferSize = TransportSizes::kUdpSocketBufferBytes;
+  udp->receiveBufferSize = TransportSizes::kUdpSocketBufferBytes;
+  if (options.loopback_only) {
+    udp->interfaceWhiteList = {"127.0.0.1"};
+  }
+  if (options.shared_memory) {
+    pq->transport().user_transports = {shm, udp};  // UDP is still needed for discovery
+  } else {
+    pq->transport().user_transports = {udp};
+  }
+}
+
 }  // namespace
 
 bool isPerRobot(TopicId id) {
@@ -193,30 +214,20 @@ dds::DataReaderQos readerQos(TopicId id) {
   return q;
 }
 
-dds::DomainParticipantQos participantQos(const NodeOptions& options) {
+dds::DomainParticipantQos participantQos(const NodeOptions& options, LinkResources* resources) {
   dds::DomainParticipantQos pq = dds::PARTICIPANT_QOS_DEFAULT;
   pq.name(options.participant_name);
   auto& discovery = pq.wire_protocol().builtin.discovery_config;
   discovery.leaseDuration = Duration_t(options.lease_duration_s);
   discovery.leaseDuration_announcementperiod = Duration_t(options.lease_duration_s / 3.0);
 
-  namespace rtps = eprosima::fastdds::rtps;
-  pq.transport().use_builtin_transports = false;
-  auto shm = std::make_shared<rtps::SharedMemTransportDescriptor>();
-  shm->segment_size(TransportSizes::kShmSegmentBytes);
-  shm->max_message_size(TransportSizes::kShmMaxMessageBytes);
-  auto udp = std::make_shared<rtps::UDPv4TransportDescriptor>();
-  // Capped by net.core.{r,w}mem_max; large video frames need more than the 212 KB default.
-  udp->sendBufferSize = TransportSizes::kUdpSocketBufferBytes;
-  udp->receiveBufferSize = TransportSizes::kUdpSocketBufferBytes;
-  if (options.loopback_only) {
-    udp->interfaceWhiteList = {"127.0.0.1"};
-  }
-  if (options.shared_memory) {
-    pq.transport().user_transports = {shm, udp};  // UDP is still needed for discovery
+  checkLinkProfile(options.link);  // a profile made in code is checked like a file
+  if (options.link.transport == LinkTransport::tcp) {
+    addTcpTransport(options, resources, &pq);  // wan_qos.cpp
   } else {
-    pq.transport().user_transports = {udp};
+    addLanTransports(options, &pq);
   }
+  addDiscovery(options, &pq);
 
   if (!options.security_dir.empty()) {
     addSecurity(options.security_dir, &pq);

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "clickgo/transport/link_profile.hpp"
 #include "clickgo/transport/messages.hpp"
 
 namespace clickgo::transport {
@@ -46,6 +47,10 @@ struct NodeOptions {
   /// false: UDP only, no shared memory (measures the network path; talks to Fast DDS 3
   /// peers on the same host, whose SHM is incompatible).
   bool shared_memory = true;
+  /// Transport and discovery (link_profile.hpp). The default is the LAN link above (UDP +
+  /// shared memory, multicast discovery); tcp replaces UDP and shared memory with TCP only
+  /// (loopback_only then means TCP on 127.0.0.1 only; shared_memory is not used).
+  LinkProfile link;
 };
 
 /// Which topic a message type goes on (name and QoS), by message type.

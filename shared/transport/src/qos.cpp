@@ -204,10 +204,15 @@ dds::DataReaderQos readerQos(TopicId id) {
   applyCommon(s, s.depth_reader, &q);
   // Resource limits: a bounded history whatever the peers send, and a bounded number of
   // matched writers (a flood of writers cannot grow the reader without limit).
+  // A reliable reader also holds a sample that arrived after a missing one until the writer
+  // fills or gives up the gap: with room for only `depth` samples, a keep-last-1 reader whose
+  // writer writes faster than the round trip never got past a lost first sample (measured
+  // over TCP with 50 ms of round trip: cmd_velocity at 20 Hz never arrived). Twice the depth.
   const bool keyed = id == TopicId::robots;
+  const int per_instance = s.reliable ? 2 * s.depth_reader : s.depth_reader;
   q.resource_limits().max_instances = keyed ? kMaxRobotInstances : 1;
-  q.resource_limits().max_samples_per_instance = s.depth_reader;
-  q.resource_limits().max_samples = (keyed ? kMaxRobotInstances : 1) * s.depth_reader;
+  q.resource_limits().max_samples_per_instance = per_instance;
+  q.resource_limits().max_samples = (keyed ? kMaxRobotInstances : 1) * per_instance;
   q.resource_limits().allocated_samples = s.depth_reader;
   q.reader_resource_limits().matched_publisher_allocation =
       eprosima::fastrtps::ResourceLimitedContainerConfig(1u, kMaxMatchedWriters, 1u);

@@ -8,7 +8,13 @@ add_executable(test_transport
   test_qos.cpp
   test_node.cpp
   test_process.cpp
-  test_security.cpp)
+  test_security.cpp
+  # Last: NodeOptions.DomainOutsideZeroTo232IsRefused needs domain 232, whose ports Fast DDS
+  # only computes for the first 63 participants of a process (the link tests make ~60).
+  test_link.cpp
+  test_link_discovery.cpp
+  test_link_loss.cpp
+  test_link_profile.cpp)
 target_link_libraries(test_transport PRIVATE clickgo::transport clickgo_test_process GTest::gtest_main
   clickgo_warnings)
 target_compile_definitions(test_transport PRIVATE

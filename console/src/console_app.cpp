@@ -20,6 +20,7 @@
 #include "clickgo/console/gamepad_input.hpp"
 #include "clickgo/console/main_window.hpp"
 #include "clickgo/console/view_model.hpp"
+#include "clickgo/core/robot_config.hpp"
 #include "clickgo/transport/shutdown.hpp"
 
 // Resources of a static library are registered by hand (outside any namespace).
@@ -125,6 +126,10 @@ int runConsole(int argc, char** argv) {
   cli.add_option("--security", security, "DDS Security directory (see docs/SECURITY.md)")
       ->check(CLI::ExistingDirectory);
   cli.add_flag("--loopback", loopback, "DDS over 127.0.0.1 and shared memory only");
+  std::string link_file;
+  cli.add_option("--link", link_file,
+                 "Link profile (YAML, see resources/links): TCP/TLS or a discovery server for "
+                 "the internet; default: the LAN (UDP, multicast)");
   cli.add_option("--latency-log", latency_log,
                  "Append 'frame_id latency_s' of every painted frame to FILE (figures)");
   cli.add_option("--quit-after", quit_after_s, "Quit after S seconds (figures, tests)");
@@ -148,9 +153,17 @@ int runConsole(int argc, char** argv) {
     return cli.exit(e) == 0 ? 0 : 2;
   }
 
+  BridgeOptions bo;
+  if (!link_file.empty()) {
+    try {
+      bo.link = transport::loadLinkProfile(link_file);
+    } catch (const core::ConfigError& e) {
+      std::fprintf(stderr, "clickgo-console: configuration error: %s\n", e.what());
+      return 2;
+    }
+  }
   registerConsoleMetaTypes();
   ConsoleViewModel vm;
-  BridgeOptions bo;
   bo.domain_id = domain;
   bo.security_dir = security;
   bo.robot_id = robot_id;

@@ -132,6 +132,7 @@ void DdsBridge::start() {
     o.domain_id = options_.domain_id;
     o.security_dir = options_.security_dir;
     o.loopback_only = options_.loopback_only;
+    o.link = options_.link;
     o.participant_name = participant_name_ + "-discovery";
     discovery_node_ = std::make_unique<transport::Node>(o);
     transport::ReaderCallbacks<transport::RobotAnnouncement> cb;
@@ -254,6 +255,7 @@ void DdsBridge::connectRobot(const QString& robot_id) {
     o.domain_id = options_.domain_id;
     o.security_dir = options_.security_dir;
     o.loopback_only = options_.loopback_only;
+    o.link = options_.link;
     o.robot_id = id;
     o.participant_name = participant_name_;
     link->node = std::make_unique<transport::Node>(o);

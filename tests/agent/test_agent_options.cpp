@@ -69,6 +69,15 @@ TEST(AgentOptions, BadUsageExits2) {
   }
 }
 
+TEST(AgentOptions, LinkTakesAProfileFile) {
+  auto a = parse({"--robot", "webot", "--world", "open_space"});
+  ASSERT_TRUE(a.options) << a.message;
+  EXPECT_TRUE(a.options->link_file.empty());  // the LAN link
+  a = parse({"--robot", "webot", "--world", "open_space", "--link", "links/wan.yaml"});
+  ASSERT_TRUE(a.options) << a.message;
+  EXPECT_EQ(a.options->link_file, "links/wan.yaml");  // read (and refused) when the node is made
+}
+
 TEST(AgentOptions, HelpExits0) {
   const auto a = parse({"--help"});
   EXPECT_FALSE(a.options);

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -105,6 +106,35 @@ TEST(AgentProcess, ConfigurationErrorsExit2) {
   test::Child c = test::spawn(
       {CLICKGO_AGENT_BIN, "--robot", "webot", "--world", "open_space", "--domain", "233"});
   EXPECT_EQ(c.waitExit(20.0), 2);
+}
+
+TEST(AgentProcess, ABadLinkProfileExits2NamingFileAndKey) {
+  const std::string base = "/tmp/clickgo_agent_link_" + std::to_string(getpid());
+  const std::string bad = base + ".yaml";
+  const std::string out = base + ".out";
+  {
+    std::ofstream f(bad);
+    f << "link:\n  transport: tcp\n  tcp:\n    listen_port: 70000\n";
+  }
+  test_support::SpawnOptions o;
+  o.stdout_file = out;
+  o.quiet = true;  // stderr to the file as well
+  const std::string robot = std::string(CLICKGO_TEST_RESOURCES) + "/robots/webot.yaml";
+  test::Child a =
+      test_support::spawn({CLICKGO_AGENT_BIN, "--robot", robot, "--world", "open_space", "--domain",
+                           std::to_string(test::privateDomain()), "--link", bad},
+                          o);
+  EXPECT_EQ(a.waitExit(20.0), 2);
+  const std::string text = readFile(out);
+  EXPECT_NE(text.find(bad + ": link.tcp.listen_port"), std::string::npos) << text;
+  test::Child b =
+      test_support::spawn({CLICKGO_AGENT_BIN, "--robot", robot, "--world", "open_space", "--domain",
+                           std::to_string(test::privateDomain()), "--link", base + ".absent.yaml"},
+                          o);
+  EXPECT_EQ(b.waitExit(20.0), 2);
+  EXPECT_NE(readFile(out).find(base + ".absent.yaml"), std::string::npos) << readFile(out);
+  std::remove(bad.c_str());
+  std::remove(out.c_str());
 }
 
 }  // namespace

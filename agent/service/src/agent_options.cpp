@@ -39,6 +39,9 @@ ParsedArgs parseAgentArgs(int argc, const char* const* argv) {
   app.add_option("--robot-id", o.robot_id, "Robot id (DDS partition); default: robot name");
   app.add_option("--domain", o.domain_id, "DDS domain id (0..232)")->check(CLI::Range(0, 232));
   app.add_option("--security", o.security_dir, "DDS Security directory");
+  app.add_option("--link", o.link_file,
+                 "Link profile (YAML, see resources/links): TCP/TLS or a discovery server for "
+                 "the internet; default: the LAN (UDP, multicast)");
   app.add_flag("--log-json", o.log_json, "One JSON object per line on stdout for each event");
   app.add_option("--realtime-factor", o.realtime_factor, "Simulation speed (1 = real time)")
       ->check(CLI::PositiveNumber);

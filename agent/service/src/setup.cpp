@@ -33,6 +33,9 @@ transport::NodeOptions nodeOptions(const AgentOptions& o, const std::string& rob
   n.security_dir = o.security_dir;
   n.loopback_only = o.loopback_only;
   n.lease_duration_s = o.participant_lease_s;
+  if (!o.link_file.empty()) {
+    n.link = transport::loadLinkProfile(o.link_file);  // core::ConfigError: exit 2
+  }
   return n;
 }
 

@@ -27,6 +27,7 @@
 #include "clickgo/console/robot_trust.hpp"
 #include "clickgo/console/shown_frame.hpp"
 #include "clickgo/transport/heartbeat.hpp"
+#include "clickgo/transport/link_profile.hpp"
 #include "clickgo/transport/messages.hpp"
 
 namespace clickgo::transport {
@@ -48,6 +49,7 @@ struct BridgeOptions {
   /// as the name of the console in control.
   std::string console_name = "console";
   bool loopback_only = false;
+  transport::LinkProfile link;      ///< --link FILE (default: the LAN link)
   double heartbeat_period_s = 0.1;  ///< 10 Hz, as the agent expects
   /// Ignored samples of a topic are reported at most this often.
   double ignored_report_period_s = 3.0;

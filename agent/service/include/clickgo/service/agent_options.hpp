@@ -16,6 +16,7 @@ struct AgentOptions {
   std::string robot_id;          ///< --robot-id ID, default: the robot's name
   int domain_id = 0;             ///< --domain N, 0..232
   std::string security_dir;      ///< --security DIR
+  std::string link_file;         ///< --link FILE: link profile (empty: the LAN link)
   bool log_json = false;         ///< --log-json
   double realtime_factor = 1.0;  ///< --realtime-factor F (> 0)
   std::string sim_noise = "ideal";  ///< --sim-noise ideal|realistic (SPEC §2 profiles)

@@ -14,7 +14,8 @@ target_link_libraries(clickgo-test-console PRIVATE clickgo::agent_client clickgo
 
 # A real agent (in-process service, and the real binary) and a real client on private domains.
 add_executable(test_agent_dds test_agent_dds.cpp test_agent_process.cpp test_attacks.cpp
-  test_agent_security.cpp test_agent_hardware.cpp test_agent_ros2.cpp agent_test_util.cpp)
+  test_agent_security.cpp test_agent_hardware.cpp test_agent_ros2.cpp test_agent_link.cpp
+  agent_test_util.cpp)
 target_link_libraries(test_agent_dds PRIVATE clickgo::agent_service clickgo::agent_client
   clickgo::ros2_sim clickgo_test_process GTest::gtest_main clickgo_warnings)
 # The ROS 2 chain test builds the hardware parts as the agent's main does (internal header).

@@ -28,6 +28,7 @@ ConsoleClient::ConsoleClient(const ConsoleClientOptions& options)
   n.loopback_only = options.loopback_only;
   n.security_dir = options.security_dir;
   n.lease_duration_s = options.lease_duration_s;
+  n.link = options.link;
   node_ = std::make_unique<transport::Node>(n);
   goal_w_ = node_->createWriter<transport::CmdGoal>();
   velocity_w_ = node_->createWriter<transport::CmdVelocity>();

@@ -203,8 +203,9 @@ struct NodeCore {
   dds::Publisher* publishers[2] = {nullptr, nullptr};  ///< [0] default, [1] robot partition
   dds::Subscriber* subscribers[2] = {nullptr, nullptr};
   std::map<TopicId, dds::Topic*> topics;
-  SubjectBook subjects;  ///< participant listener; outlives the participant
-  std::string self;      ///< this participant's GUID prefix
+  SubjectBook subjects;   ///< participant listener; outlives the participant
+  LinkResources link;     ///< what the link holds while the participant lives
+  std::string self;       ///< this participant's GUID prefix
 
   Sender senderOf(const dds::InstanceHandle_t& writer) const {
     Sender s;
@@ -529,7 +530,7 @@ class NodeImpl {
     validate(options);
     fastdds::prepareProcess();
     core_->options = options;
-    const dds::DomainParticipantQos qos = participantQos(options);  // may throw (security)
+    const dds::DomainParticipantQos qos = participantQos(options, &core_->link);  // may throw
     core_->participant = dds::DomainParticipantFactory::get_instance()->create_participant(
         static_cast<dds::DomainId_t>(options.domain_id), qos, &core_->subjects,
         dds::StatusMask::none());
@@ -538,7 +539,8 @@ class NodeImpl {
           "cannot create the DDS participant on domain " + std::to_string(options.domain_id) +
           (options.security_dir.empty()
                ? std::string()
-               : " (were the security files of " + options.security_dir + " accepted?)"));
+               : " (were the security files of " + options.security_dir + " accepted?)") +
+          linkHint(options));
     }
     core_->self = prefixHex(core_->participant->guid().guidPrefix);
     core_->alive = true;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "clickgo/transport/heartbeat.hpp"
+#include "clickgo/transport/link_profile.hpp"
 #include "clickgo/transport/messages.hpp"
 #include "clickgo/transport/node.hpp"
 
@@ -30,6 +31,7 @@ struct ConsoleClientOptions {
   std::string security_dir;  ///< DDS Security files of this console's identity; empty = off
   double lease_duration_s = 2.0;
   double heartbeat_period_s = 0.1;
+  transport::LinkProfile link;  ///< default: the LAN; a WAN profile (link_profile.hpp)
   /// Send take_control once when the robot is first heard (as the console does).
   bool take_control = true;
 };

@@ -132,8 +132,8 @@ int main(int argc, char** argv) {
       }
     }
     if (click_s >= 0.0 && !arrived) {
-      if (const auto st = client.latestStatus(); st && st->goal_id == 77 &&
-                                                 st->state == clickgo::core::NavState::arrived) {
+      if (const auto st = client.latestStatus();
+          st && st->goal_id == 77 && st->state == clickgo::core::NavState::arrived) {
         arrived = true;
         arrived_s = steadyNow();
       }

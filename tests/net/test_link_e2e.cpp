@@ -4,9 +4,9 @@
 // with the link profiles, H.264 video. Functional checks only, with bounds wide enough for a
 // loaded machine; the figures are clickgo-link-bench's.
 
-#include <nlohmann/json.hpp>
-
+#include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "net_fixture.hpp"
@@ -45,13 +45,32 @@ class LinkE2e : public NetTest {
                           "link:\n  transport: tcp\n  tcp:\n    peers: [\"10.70.0.1:7700\"]\n");
   }
   std::vector<std::string> agentArgs() const {
-    return {CLICKGO_AGENT_BIN, "--robot", "webot", "--world", "open_space", "--robot-id",
-            "netbot", "--domain", "7", "--link", robot_link_, "--video", "h264",
-            "--video-kbps", "800", "--log-json"};
+    return {CLICKGO_AGENT_BIN,
+            "--robot",
+            "webot",
+            "--world",
+            "open_space",
+            "--robot-id",
+            "netbot",
+            "--domain",
+            "7",
+            "--link",
+            robot_link_,
+            "--video",
+            "h264",
+            "--video-kbps",
+            "800",
+            "--log-json"};
   }
   std::vector<std::string> consoleArgs(double seconds, bool click = true) const {
-    std::vector<std::string> a = {CLICKGO_LINK_CONSOLE_BIN, "--domain", "7", "--robot-id",
-                                  "netbot", "--link", console_link_, "--seconds",
+    std::vector<std::string> a = {CLICKGO_LINK_CONSOLE_BIN,
+                                  "--domain",
+                                  "7",
+                                  "--robot-id",
+                                  "netbot",
+                                  "--link",
+                                  console_link_,
+                                  "--seconds",
                                   std::to_string(seconds)};
     if (!click) {
       a.push_back("--no-click");
@@ -76,6 +95,7 @@ TEST_F(LinkE2e, AConsoleBehindNatClicksAndTheRobotArrivesOnH264Video) {
   ASSERT_EQ(console.wait(90.0), 0) << console.stderrText() << agent.stderrText();
   const auto j = lastJson(console.stdoutText());
   ASSERT_TRUE(j.is_object()) << console.stdoutText();
+  std::printf("[figures] through the impaired network: %s\n", j.dump().c_str());
   EXPECT_TRUE(j["in_control"].get<bool>()) << j.dump();
   EXPECT_TRUE(j["clicked"].get<bool>()) << j.dump();
   EXPECT_TRUE(j["arrived"].get<bool>()) << j.dump() << "\n" << agent.stdoutText();

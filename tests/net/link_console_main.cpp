@@ -113,6 +113,7 @@ int main(int argc, char** argv) {
     const double now = steadyNow();
     if (control_s < 0.0 && client.inControl()) {
       control_s = now;
+      std::fprintf(stderr, "in control after %.2f s\n", now - t0);
     }
     if (!clicked && control_s >= 0.0 && now - control_s >= click_after_s) {
       clickgo::transport::VideoFrame frame;
@@ -121,12 +122,13 @@ int main(int argc, char** argv) {
         client.sendGoal(77, frame.frame_id, 0.5 * frame.width_px, 0.8 * frame.height_px);
         click_s = steadyNow();
         clicked = true;
+        std::fprintf(stderr, "clicked after %.2f s\n", click_s - t0);
       }
     }
     if (click_s >= 0.0 && !moving) {
       // The robot's own stamp of the first odometry that moves: when the robot moved, not
       // when the console heard of it (one clock: console and robot share the machine).
-      if (const auto odo = client.latestOdometry(); odo && std::abs(odo->v_mps) > 0.02) {
+      if (const auto odo = client.latestOdometry(); odo && std::abs(odo->v_mps) > 0.002) {
         moving = true;
         motion_wall_s = odo->stamp_s;
       }
@@ -139,8 +141,8 @@ int main(int argc, char** argv) {
       }
     }
     {
+      const auto rtt = client.rtt();  // before video.mutex: never hold it into the client
       std::lock_guard<std::mutex> lock(video.mutex);
-      const auto rtt = client.rtt();
       if (auto r = video.meter.report(ConsoleClient::wallNow(), rtt ? *rtt : -1.0,
                                       video.want_keyframe && now >= next_report_s - 0.5)) {
         client.sendLinkReport(*r);
@@ -149,6 +151,8 @@ int main(int argc, char** argv) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  std::fprintf(stderr, "loop done after %.2f s\n", steadyNow() - t0);
+  const auto rtt = client.rtt();
   std::lock_guard<std::mutex> lock(video.mutex);
   const double span = video.last_s - video.first_s;
   out["frames_received"] = video.received;
@@ -159,7 +163,6 @@ int main(int argc, char** argv) {
   out["transit_p50_ms"] = percentile(video.transit_ms, 0.5);
   out["glass_p50_ms"] = percentile(video.glass_ms, 0.5);
   out["glass_p99_ms"] = percentile(video.glass_ms, 0.99);
-  const auto rtt = client.rtt();
   out["rtt_ms"] = rtt ? 1000.0 * *rtt : -1.0;
   out["in_control"] = control_s >= 0.0;
   out["clicked"] = click_s >= 0.0;

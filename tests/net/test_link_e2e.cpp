@@ -92,7 +92,15 @@ TEST_F(LinkE2e, AConsoleBehindNatClicksAndTheRobotArrivesOnH264Video) {
   Net net(consoleFarAway());
   NetProcess& agent = net.spawn(Host::server, agentArgs());
   NetProcess& console = net.spawn(Host::console, consoleArgs(40.0));
-  ASSERT_EQ(console.wait(90.0), 0) << console.stderrText() << agent.stderrText();
+  const int rc = console.wait(90.0);
+  if (rc != 0) {
+    console.kill();
+  }
+  ASSERT_EQ(rc, 0) << "console stdout:\n"
+                   << console.stdoutText() << "\nconsole stderr:\n"
+                   << console.stderrText() << "\nagent stdout:\n"
+                   << agent.stdoutText().substr(0, 3000) << "\nagent stderr:\n"
+                   << agent.stderrText();
   const auto j = lastJson(console.stdoutText());
   ASSERT_TRUE(j.is_object()) << console.stdoutText();
   std::printf("[figures] through the impaired network: %s\n", j.dump().c_str());

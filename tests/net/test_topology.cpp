@@ -120,10 +120,17 @@ TEST_F(NetTest, EverythingGoesAwayWithTheNetwork) {
     Net net;
     EXPECT_EQ(Net::namespacesOf().size(), 5u);
     net.spawn(Host::robot, {"sleep", "60"});
-    for (Host host :
-         {Host::console, Host::router_console, Host::server, Host::router_robot, Host::robot}) {
-      const auto pids = processesInNetns(net.netnsPath(host));
-      inside.insert(inside.end(), pids.begin(), pids.end());
+    // The sleeper joins its namespace in the child after fork: give it a moment.
+    for (int i = 0; i < 100 && inside.size() < 3u; ++i) {
+      if (i > 0) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+      inside.clear();
+      for (Host host :
+           {Host::console, Host::router_console, Host::server, Host::router_robot, Host::robot}) {
+        const auto pids = processesInNetns(net.netnsPath(host));
+        inside.insert(inside.end(), pids.begin(), pids.end());
+      }
     }
     EXPECT_EQ(inside.size(), 3u) << "the sleeper and the two routers' delayers";
   }

@@ -40,19 +40,23 @@ ConsoleClient::ConsoleClient(const ConsoleClientOptions& options)
   video_cb.on_data = [this](const transport::VideoFrame& f) {
     const double now_wall = wallNow();
     const double now = steadyNow();
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (video_.frames == 0) {
-      video_.first_s = now;
+    std::function<void(const transport::VideoFrame&)> sink;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      sink = frame_sink_;
+      if (video_.frames == 0) {
+        video_.first_s = now;
+      }
+      ++video_.frames;
+      video_.bytes += f.data.size();
+      video_.last_s = now;
+      video_.latencies_s.push_back(now_wall - f.stamp_s);
+      frame_ = f;
+      cv_.notify_all();
     }
-    ++video_.frames;
-    video_.bytes += f.data.size();
-    video_.last_s = now;
-    video_.latencies_s.push_back(now_wall - f.stamp_s);
-    frame_ = f;
-    if (frame_sink_) {
-      frame_sink_(f);
+    if (sink) {
+      sink(f);  // outside the lock: the sink may call back into this client
     }
-    cv_.notify_all();
   };
   video_r_ = node_->createReader<transport::VideoFrame>(video_cb);
 

@@ -29,9 +29,8 @@ class Attacks : public ::testing::Test {
     a_ = client("console-a", true);
     b_ = client("rogue-b", false);
     ASSERT_TRUE(a_->waitForDescription(30.0, nullptr));
-    ASSERT_GE(test::waitUntil([&] { return agent_->snapshot().controller_id == "console-a"; },
-                              10.0),
-              0.0)
+    ASSERT_GE(
+        test::waitUntil([&] { return agent_->snapshot().controller_id == "console-a"; }, 10.0), 0.0)
         << log_.str();
     ASSERT_GE(test::waitUntil([&] { return agent_->snapshot().consoles >= 2; }, 10.0), 0.0);
   }
@@ -56,8 +55,7 @@ class Attacks : public ::testing::Test {
   /// A drives forward by joystick until the robot moves.
   void aDrives() {
     a_->startJoystick(0.3, 0.0);
-    ASSERT_GE(test::waitUntil([&] { return agent_->snapshot().commanded_v_mps > 0.1; }, 5.0),
-              0.0);
+    ASSERT_GE(test::waitUntil([&] { return agent_->snapshot().commanded_v_mps > 0.1; }, 5.0), 0.0);
   }
 
   /// Clicks 2 m ahead (open_space's floor mark) as `who`; returns the goal id.
@@ -102,8 +100,12 @@ TEST_F(Attacks, AStopFromAnyConsoleStopsTheRobotAtOnce) {
   stop.command = Command::stop;
   b_->sendControlRaw(stop);
   const double t0 = test::steadyNow();
-  ASSERT_GE(test::waitUntil([&] { return agent_->snapshot().stop_cause == "operator"; }, 1.0),
-            0.0);
+  // The stop event, not the momentary cause: A's stream is new input and clears the cause at
+  // its next sample (20 Hz), a window a poll can miss on a loaded machine.
+  ASSERT_GE(
+      test::waitUntil([&] { return logHas("\"event\":\"stop\",\"cause\":\"operator\""); }, 1.0),
+      0.0)
+      << log_.str();
   EXPECT_LT(test::steadyNow() - t0, 0.2);
 }
 
@@ -124,7 +126,8 @@ TEST_F(Attacks, ANonControllersGoalVelocityResumeAndModeMoveNothing) {
   EXPECT_EQ(end.commanded_v_mps, 0.0);
   EXPECT_NEAR(end.true_pose.x_m, start.true_pose.x_m, 1e-3);
   EXPECT_EQ(end.controller_id, "console-a");
-  EXPECT_TRUE(logHas("\"command_refused\",\"topic\":\"clickgo/cmd_goal\",\"error\":\"not_in_control\""))
+  EXPECT_TRUE(
+      logHas("\"command_refused\",\"topic\":\"clickgo/cmd_goal\",\"error\":\"not_in_control\""))
       << log_.str();
   EXPECT_TRUE(logHas("\"topic\":\"clickgo/cmd_velocity\",\"error\":\"not_in_control\""));
   EXPECT_TRUE(logHas("\"topic\":\"clickgo/cmd_control\",\"error\":\"not_in_control\""));
@@ -157,8 +160,7 @@ TEST_F(Attacks, OnlyTheControllerResumesAndAnotherTakesOverWhenItIsGone) {
   click(*a_, 21);
   ASSERT_GE(test::waitUntil([&] { return agent_->snapshot().commanded_v_mps > 0.05; }, 10.0), 0.0);
   a_.reset();  // A is gone: link lost, goal suspended
-  ASSERT_GE(test::waitUntil([&] { return agent_->snapshot().nav_state == "suspended"; }, 1.0),
-            0.0);
+  ASSERT_GE(test::waitUntil([&] { return agent_->snapshot().nav_state == "suspended"; }, 1.0), 0.0);
   EXPECT_EQ(agent_->snapshot().link, "lost");
   EXPECT_TRUE(logHas("\"event\":\"link\",\"state\":\"lost\",\"console\":\"console-a\"}"))
       << log_.str();
@@ -185,8 +187,7 @@ TEST_F(Attacks, AGoalSentRightAfterTakeControlIsAccepted) {
   // No wait between the two: the agent takes them in order.
   b_->sendControl(Command::take_control);
   b_->sendGoal(31, frame.frame_id, px->u, px->v);
-  EXPECT_GE(test::waitUntil([&] { return agent_->snapshot().nav_state == "navigating"; }, 5.0),
-            0.0)
+  EXPECT_GE(test::waitUntil([&] { return agent_->snapshot().nav_state == "navigating"; }, 5.0), 0.0)
       << log_.str();
   EXPECT_EQ(agent_->snapshot().controller_id, "rogue-b");
 }
@@ -228,9 +229,15 @@ TEST_F(Attacks, AFloodIsBoundedAndAStopStillWorks) {
 TEST(OneAgentPerRobotId, ASecondAgentWithTheSameIdExits2) {
   const int domain = test::privateDomain();
   const std::string id = test::privateRobotId() + "dup";
-  const std::vector<std::string> argv{
-      CLICKGO_AGENT_BIN, "--robot", std::string(CLICKGO_TEST_RESOURCES) + "/robots/webot.yaml",
-      "--world",         "open_space", "--robot-id", id, "--domain", std::to_string(domain)};
+  const std::vector<std::string> argv{CLICKGO_AGENT_BIN,
+                                      "--robot",
+                                      std::string(CLICKGO_TEST_RESOURCES) + "/robots/webot.yaml",
+                                      "--world",
+                                      "open_space",
+                                      "--robot-id",
+                                      id,
+                                      "--domain",
+                                      std::to_string(domain)};
   test::Child first = test::spawn(argv);
   ConsoleClientOptions c;
   c.domain_id = domain;

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "link_test_util.hpp"
 #include "net_fixture.hpp"
 #include "temp_dir.hpp"
 
@@ -26,11 +27,6 @@ ImpairedNetworkOptions consoleFarAway() {
   return o;
 }
 
-std::string write(const std::string& path, const std::string& text) {
-  std::ofstream(path) << text;
-  return path;
-}
-
 class LinkE2e : public NetTest {
  protected:
   void SetUp() override {
@@ -38,11 +34,11 @@ class LinkE2e : public NetTest {
     if (IsSkipped()) {
       return;
     }
-    robot_link_ = write(dir_.path() + "/robot.yaml",
-                        "link:\n  transport: tcp\n  tcp:\n    listen_port: 7700\n"
-                        "    wan_address: \"10.70.0.1\"\n");
-    console_link_ = write(dir_.path() + "/console.yaml",
-                          "link:\n  transport: tcp\n  tcp:\n    peers: [\"10.70.0.1:7700\"]\n");
+    robot_link_ = writeFile(dir_.path() + "/robot.yaml",
+                            "link:\n  transport: tcp\n  tcp:\n    listen_port: 7700\n"
+                            "    wan_address: \"10.70.0.1\"\n");
+    console_link_ = writeFile(dir_.path() + "/console.yaml",
+                              "link:\n  transport: tcp\n  tcp:\n    peers: [\"10.70.0.1:7700\"]\n");
   }
   std::vector<std::string> agentArgs() const {
     return {CLICKGO_AGENT_BIN,
@@ -77,12 +73,6 @@ class LinkE2e : public NetTest {
     }
     return a;
   }
-  static nlohmann::json lastJson(const std::string& text) {
-    const auto end = text.find_last_not_of('\n');
-    const auto start = text.rfind('\n', end);
-    const std::string line = text.substr(start == std::string::npos ? 0 : start + 1);
-    return nlohmann::json::parse(line, nullptr, false);
-  }
 
   test_support::TempDir dir_;
   std::string robot_link_, console_link_;
@@ -101,7 +91,7 @@ TEST_F(LinkE2e, AConsoleBehindNatClicksAndTheRobotArrivesOnH264Video) {
                    << console.stderrText() << "\nagent stdout:\n"
                    << agent.stdoutText().substr(0, 3000) << "\nagent stderr:\n"
                    << agent.stderrText();
-  const auto j = lastJson(console.stdoutText());
+  const auto j = lastJsonLine(console.stdoutText());
   ASSERT_TRUE(j.is_object()) << console.stdoutText();
   std::printf("[figures] through the impaired network: %s\n", j.dump().c_str());
   EXPECT_TRUE(j["in_control"].get<bool>()) << j.dump();

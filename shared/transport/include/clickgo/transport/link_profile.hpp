@@ -89,12 +89,9 @@
 ///   it is made again (measured: a new client node gets data 0.5-1.2 s after it is made).
 ///
 /// Two peers both behind NAT (no port forward on either side) cannot reach each other with
-/// this profile: a TCP connection needs one side that accepts it, and a discovery server
-/// carries no data. That needs a relay both sides connect out to, on a public address,
-/// forwarding RTPS between the two connections (e.g. eProsima DDS Router with a TCP WAN
-/// participant on a public host, or a VPN such as WireGuard with a public hub, with udp
-/// discovery-client profiles), authenticated (DDS Security end to end, so that the relay
-/// cannot read or drive; TLS alone does not authenticate clients in Fast DDS 2.9.1).
+/// this profile alone: a TCP connection needs one side that accepts it, and a discovery server
+/// carries no data. clickgo-relay (shared/tools/relay) on a reachable host is the side both
+/// dial out to: it forwards the ClickGo topics between them (docs/LINK.md).
 
 #include <string>
 #include <vector>

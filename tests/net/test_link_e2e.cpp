@@ -34,9 +34,10 @@ class LinkE2e : public NetTest {
     if (IsSkipped()) {
       return;
     }
+    // No wan_address: the server's address is the agent's own (a wan_address multiplies the
+    // bytes sent with Fast DDS 2.9.1, docs/LINK.md).
     robot_link_ = writeFile(dir_.path() + "/robot.yaml",
-                            "link:\n  transport: tcp\n  tcp:\n    listen_port: 7700\n"
-                            "    wan_address: \"10.70.0.1\"\n");
+                            "link:\n  transport: tcp\n  tcp:\n    listen_port: 7700\n");
     console_link_ = writeFile(dir_.path() + "/console.yaml",
                               "link:\n  transport: tcp\n  tcp:\n    peers: [\"10.70.0.1:7700\"]\n");
   }

@@ -42,9 +42,8 @@ class RelayE2e : public NetTest {
                               "link:\n  transport: tcp\n  tcp:\n    peers: [\"10.70.0.1:7800\"]\n");
   }
   std::vector<std::string> relayArgs() const {
-    return {CLICKGO_RELAY_BIN,  "--robot-id", "natbot",         "--domain", "8",
-            "--robot-port",     "7700",       "--console-port", "7800",     "--wan-address",
-            Net::kServerAddress};
+    return {CLICKGO_RELAY_BIN, "--robot-id", "natbot",         "--domain", "8",
+            "--robot-port",    "7700",       "--console-port", "7800"};
   }
   std::vector<std::string> agentArgs() const {
     return {CLICKGO_AGENT_BIN,
@@ -90,13 +89,7 @@ class RelayE2e : public NetTest {
 };
 
 TEST_F(RelayE2e, AConsoleBehindNatDrivesARobotBehindNatThroughTheRelay) {
-  // 4 legs of 37.5 ms and 1 % loss on each router; 2 Mbit/s on the console's side only. With
-  // the robot's uplink capped at 2 Mbit/s too, the robot's streams queued for seconds in
-  // its TCP buffers (measured: 9 Mbit/s written towards the relay; docs/LINK.md): open.
-  ImpairedNetworkOptions options;
-  options.robot.up.rate_kbit = 0;
-  options.robot.down.rate_kbit = 0;
-  Net net(options);
+  Net net;  // the default: 4 legs of 37.5 ms, 1 % loss on each router, 2 Mbit/s
   NetProcess& relay = net.spawn(Host::server, relayArgs());
   NetProcess& agent = net.spawn(Host::robot, agentArgs());
   NetProcess& console = net.spawn(Host::console, consoleArgs(40.0, /*click=*/true));

@@ -185,6 +185,7 @@ void DdsBridge::disconnectRobot() {
   hb_.reset();
   own_participant_.clear();
   link_robot_id_.clear();
+  robot_heard_s_ = -1.0;
   pending_descriptions_.clear();
   ignored_.fill(0);
   ignored_reported_s_.fill(-1e300);
@@ -341,6 +342,7 @@ void DdsBridge::connectRobot(const QString& robot_id) {
       double offset = 0.0;
       {
         std::lock_guard<std::mutex> lock(mutex_);
+        robot_heard_s_ = clock_();
         // The robot sends one heartbeat per console it hears; only the ones answering ours
         // are about our link (the others echo another console's stamps).
         if (!hb_.answersOurs(m)) {
@@ -390,7 +392,36 @@ void DdsBridge::decodePending() {
   }
 }
 
+void DdsBridge::relinkIfDeaf() {
+  const transport::LinkProfile& p = options_.link;
+  if (!link_ || p.transport != transport::LinkTransport::tcp || p.tcp.listen_port != 0) {
+    return;
+  }
+  double heard = -1.0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    heard = robot_heard_s_;
+  }
+  const double now = clock_();
+  if (heard < 0.0 || now - heard < options_.relink_after_s ||
+      now - last_relink_s_ < options_.relink_period_s) {
+    return;
+  }
+  last_relink_s_ = now;
+  const QString id = QString::fromStdString(link_->robot_id);
+  emit error(tr("No word from robot %1 for %2 s: connecting to it again.")
+                 .arg(id)
+                 .arg(now - heard, 0, 'f', 0));
+  disconnectRobot();
+  connectRobot(id);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (robot_heard_s_ < 0.0) {
+    robot_heard_s_ = heard;  // still silent: try again after relink_period_s
+  }
+}
+
 void DdsBridge::sendHeartbeat() {
+  relinkIfDeaf();
   if (!link_ || !link_->heartbeat_out) {
     return;
   }

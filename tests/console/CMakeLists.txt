@@ -12,6 +12,7 @@ add_executable(test_console
   test_view_model.cpp
   test_control.cpp
   test_bridge_trust.cpp
+  test_bridge_relink.cpp
   test_video_pipeline.cpp
   test_widgets.cpp)
 target_link_libraries(test_console PRIVATE clickgo_console_lib Qt5::Test GTest::gtest

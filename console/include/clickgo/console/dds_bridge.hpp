@@ -45,7 +45,7 @@ namespace clickgo::console {
 struct BridgeOptions {
   int domain_id = 0;
   std::string security_dir;  ///< non-empty: DDS Security on (announcers need the robot's CN)
-  std::string robot_id;  ///< connect to this robot at start (else wait for a pick)
+  std::string robot_id;      ///< connect to this robot at start (else wait for a pick)
   /// The console's name for people: the sender_id of its heartbeats, which the agent shows
   /// as the name of the console in control.
   std::string console_name = "console";
@@ -54,6 +54,12 @@ struct BridgeOptions {
   double heartbeat_period_s = 0.1;  ///< 10 Hz, as the agent expects
   /// Ignored samples of a topic are reported at most this often.
   double ignored_report_period_s = 3.0;
+  /// On a TCP link that only connects out (a console behind NAT): after this long without a
+  /// heartbeat of the robot, once it was heard, the robot's node is made again. Fast DDS
+  /// 2.9.1 redials a reset connection but its listening peer keeps writing on the dead one,
+  /// so the old node would stay deaf (docs/LINK.md). At most once per relink_period_s.
+  double relink_after_s = 3.0;
+  double relink_period_s = 5.0;
 };
 
 class DdsBridge : public QObject {
@@ -115,6 +121,8 @@ class DdsBridge : public QObject {
  private:
   struct RobotLink;
   void disconnectRobot();
+  /// On a TCP client link, makes the robot's node again when the robot went silent.
+  void relinkIfDeaf();
   /// @brief Whether a sample of `topic` in robot_id's partition comes from robot_id's
   /// announcer; counts (and reports) the ones that do not. Before robot_id is announced
   /// nothing is believed; a description (sent once) is then kept by sender in case its
@@ -134,15 +142,17 @@ class DdsBridge : public QObject {
 
   std::string participant_name_;  ///< of the DDS participants (unique per process)
 
-  VideoPipeline video_;  ///< thread-safe where it says so
+  VideoPipeline video_;                ///< thread-safe where it says so
   double last_decode_error_s_ = -1e9;  ///< bridge thread
-  mutable std::mutex mutex_;  // guards the fields below (written by DDS threads)
+  double last_relink_s_ = -1e9;        ///< bridge thread
+  mutable std::mutex mutex_;           // guards the fields below (written by DDS threads)
   transport::HeartbeatExchange hb_;
   /// (seq, send stamp) of our recent heartbeats: the robot answers every console, and only
   /// its answers to ours go into hb_.
   RobotAnnouncers announcers_;
   std::string own_participant_;  ///< of the robot node
   std::string link_robot_id_;    ///< the connected robot
+  double robot_heard_s_ = -1.0;  ///< its last heartbeat (clock_); kept across a relink
   /// Descriptions heard in the robot's partition before its announcement, by participant.
   std::map<std::string, transport::RobotDescription> pending_descriptions_;
   static constexpr std::size_t kPendingKept = 8;

@@ -47,10 +47,12 @@ struct Video {
   bool want_keyframe = true;
   std::vector<double> transit_ms, glass_ms;  ///< capture -> arrival, capture -> decoded
   double first_s = -1.0, last_s = -1.0;
+  double last_arrival_s = -1.0;  ///< steady clock
 
   void onFrame(const clickgo::transport::VideoFrame& f) {
     const double wall = ConsoleClient::wallNow();  // one clock: the same machine
     std::lock_guard<std::mutex> lock(mutex);
+    last_arrival_s = steadyNow();
     ++received;
     bytes += f.data.size();
     if (last_seq != 0 && f.seq > last_seq + 1) {
@@ -101,8 +103,19 @@ int main(int argc, char** argv) {
     return 2;
   }
   Video video;
-  ConsoleClient client(o);
-  client.setFrameSink([&](const clickgo::transport::VideoFrame& f) { video.onFrame(f); });
+  // Like the console (DdsBridge::relinkIfDeaf): on a TCP link that only connects out, a
+  // robot silent for 3 s gets a new node, at most every 5 s.
+  const bool tcp_client =
+      o.link.transport == clickgo::transport::LinkTransport::tcp && o.link.tcp.listen_port == 0;
+  std::unique_ptr<ConsoleClient> holder;
+  const auto makeClient = [&] {
+    holder.reset();
+    holder = std::make_unique<ConsoleClient>(o);
+    holder->setFrameSink([&](const clickgo::transport::VideoFrame& f) { video.onFrame(f); });
+  };
+  makeClient();
+  int relinks = 0;
+  double last_relink_s = -1e9;
   const double t0 = steadyNow();
   nlohmann::json out;
   bool clicked = no_click, arrived = false, moving = false;
@@ -111,6 +124,18 @@ int main(int argc, char** argv) {
   double next_report_s = t0 + 1.0;
   while (steadyNow() - t0 < seconds) {
     const double now = steadyNow();
+    double heard_s = -1.0;
+    {
+      std::lock_guard<std::mutex> lock(video.mutex);
+      heard_s = video.last_arrival_s;
+    }
+    if (tcp_client && heard_s > 0.0 && now - heard_s > 3.0 && now - last_relink_s > 5.0) {
+      last_relink_s = now;
+      ++relinks;
+      std::fprintf(stderr, "no video for %.1f s: a new node\n", now - heard_s);
+      makeClient();
+    }
+    ConsoleClient& client = *holder;
     if (control_s < 0.0 && client.inControl()) {
       control_s = now;
       std::fprintf(stderr, "in control after %.2f s\n", now - t0);
@@ -152,7 +177,7 @@ int main(int argc, char** argv) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   std::fprintf(stderr, "loop done after %.2f s\n", steadyNow() - t0);
-  const auto rtt = client.rtt();
+  const auto rtt = holder->rtt();
   std::lock_guard<std::mutex> lock(video.mutex);
   const double span = video.last_s - video.first_s;
   out["frames_received"] = video.received;
@@ -169,6 +194,7 @@ int main(int argc, char** argv) {
   out["click_to_motion_ms"] = motion_wall_s >= 0.0 ? 1000.0 * (motion_wall_s - click_wall_s) : -1.0;
   out["arrived"] = arrived;
   out["click_to_arrived_s"] = arrived ? arrived_s - click_s : -1.0;
+  out["relinks"] = relinks;
   std::printf("%s\n", out.dump().c_str());
   std::fflush(stdout);
   return 0;

@@ -104,12 +104,12 @@ TEST_F(LinkE2e, AConsoleBehindNatClicksAndTheRobotArrivesOnH264Video) {
   EXPECT_EQ(agent.terminate(), 0) << agent.stderrText();
 }
 
-// Disabled: with Fast DDS 2.9.1's TCP transport the link does not always come back after a
-// 10 s outage (passed locally, then failed on a clean clone: the agent saw the link lost and
-// never up again in 30 s). After the leases expire, the robot keeps writing on the dead
-// connection and the console stays deaf until it makes a new node (docs/LINK.md); the console
-// side does not do that yet. Run it with --gtest_also_run_disabled_tests.
-TEST_F(LinkE2e, DISABLED_AnOutageStopsTheRobotAndTheLinkComesBackByItself) {
+// A 10 s outage of the console's side: the robot stops (link lost), and the link comes back
+// by itself. After the leases expire Fast DDS 2.9.1 leaves the console's node deaf (the
+// robot keeps writing on the dead connection): the console makes a new node when the robot
+// has been silent 3 s (DdsBridge::relinkIfDeaf; the stand-in does the same), which the
+// agent sees as a console that takes control again.
+TEST_F(LinkE2e, AnOutageStopsTheRobotAndTheLinkComesBackByItself) {
   Net net(consoleFarAway());
   NetProcess& agent = net.spawn(Host::server, agentArgs());
   NetProcess& console = net.spawn(Host::console, consoleArgs(60.0, /*click=*/false));

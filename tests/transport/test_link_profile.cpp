@@ -52,6 +52,15 @@ TEST(LinkProfile, TheExamplesParse) {
   EXPECT_EQ(console.tcp.peers[0].host, "203.0.113.7");
   EXPECT_EQ(console.tcp.peers[0].port, 7700);
 
+  for (const auto& [file, port] : {std::pair<const char*, int>{"relay-robot-client.yaml", 7700},
+                                   {"relay-console-client.yaml", 7800}}) {
+    const LinkProfile p = loadLinkProfile(example(file));
+    EXPECT_EQ(p.transport, LinkTransport::tcp) << file;
+    EXPECT_EQ(p.tcp.listen_port, 0) << file;  // both dial out to the relay
+    ASSERT_EQ(p.tcp.peers.size(), 1u) << file;
+    EXPECT_EQ(p.tcp.peers[0].port, port) << file;
+  }
+
   const LinkProfile client = loadLinkProfile(example("discovery-client.yaml"));
   EXPECT_EQ(client.transport, LinkTransport::udp);
   EXPECT_EQ(client.discovery.mode, DiscoveryMode::client);

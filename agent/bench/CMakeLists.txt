@@ -1,4 +1,5 @@
-# clickgo-bench (SPEC §2): trial runner library (tests link it) and a thin main.
+# clickgo-bench (docs/CONTRACT.md §Bench command line): trial runner library (tests link it)
+# and a thin main.
 add_library(clickgo_bench_lib STATIC src/runner.cpp src/paper.cpp src/suite.cpp
   src/suite_worlds.cpp)
 target_include_directories(clickgo_bench_lib PUBLIC

@@ -1,5 +1,6 @@
-# clickgo::sim — the built-in simulator of SPEC §2 (world file, differential drive, lidar,
-# camera renderer, movers, noise draw). Split by concern; see src/.
+# clickgo::sim — the built-in simulator of docs/CONTRACT.md §Simulator and noise profiles
+# (world file, differential drive, lidar, camera renderer, movers, noise draw). Split by
+# concern; see src/.
 add_library(clickgo_sim STATIC
   src/world.cpp
   src/world_load.cpp

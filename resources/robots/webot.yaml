@@ -1,7 +1,8 @@
 # Webot-like telepresence robot (Wicron Webot, paper "Semi-automatic control of telepresence
 # robots"). The real Webot's dimensions are not published; these are plausible values.
-# Every key below is required (SPEC §1: a file with a missing key is refused); only a chain
-# row's `joint` is optional (a row without it is fixed). See resources/robots/README.md.
+# Every key below is required (docs/CONTRACT.md §Robot file: a file with a missing key is
+# refused); only a chain row's `joint` is optional (a row without it is fixed). See
+# resources/robots/README.md.
 robot:
   name: webot
   footprint_m: [[0.22, 0.20], [-0.22, 0.20], [-0.22, -0.20], [0.22, -0.20]]  # base frame, CCW

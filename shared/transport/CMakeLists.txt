@@ -1,5 +1,6 @@
-# clickgo::transport — typed publish/subscribe over Fast DDS (SPEC §5). Fast DDS and the
-# generated types stay PRIVATE: the public headers only need clickgo::core.
+# clickgo::transport — typed publish/subscribe over Fast DDS (docs/CONTRACT.md §DDS topics and
+# QoS). Fast DDS and the generated types stay PRIVATE: the public headers only need
+# clickgo::core.
 add_library(clickgo_transport STATIC
   src/convert.cpp
   src/heartbeat.cpp

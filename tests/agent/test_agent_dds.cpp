@@ -360,8 +360,8 @@ TEST(AgentRealtime, TheRealtimeFactorScalesSimulatedTime) {
 }
 
 // --sim-noise realistic: the simulated robot's true camera differs from its robot file's
-// calibration (SPEC §2), so a floor point appears elsewhere than the nominal model says;
-// ideal: exactly where it says.
+// calibration (docs/CONTRACT.md §Simulator and noise profiles), so a floor point appears elsewhere
+// than the nominal model says; ideal: exactly where it says.
 TEST(AgentSimNoise, RealisticMovesTheTrueCameraAwayFromTheCalibration) {
   double shift_px[2] = {0.0, 0.0};
   int i = 0;

@@ -1,4 +1,4 @@
-// clickgo-agent command line (SPEC §3).
+// clickgo-agent command line (docs/CONTRACT.md §Agent command line).
 #include <gtest/gtest.h>
 
 #include <vector>

@@ -298,7 +298,8 @@ TEST(Config, GoodFileReadsIntoTypedStructs) {
 }
 
 TEST(Config, EveryKeyOfTheSpecShapeIsRequired) {
-  // SPEC §1: a file with a missing key is refused. Remove each key in turn.
+  // docs/CONTRACT.md §Configuration errors: a file with a missing key is refused. Remove each key
+  // in turn.
   const std::vector<std::pair<std::string, std::string>> keys{
       {"  max_speed_mps: 0.4\n", "robot.max_speed_mps"},
       {"  max_turn_rate_dps: 90\n", "robot.max_turn_rate_dps"},

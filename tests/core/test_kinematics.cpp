@@ -91,9 +91,9 @@ TEST(Chain, ComposesRowsInOrderWithNamedJoints) {
 }
 
 TEST(Chain, WebotLikeHeadWrittenOutByHand) {
-  // SPEC example chain at pan = 0, tilt = 20: the last link's x axis is
-  // (sin 20, 0, cos 20), y is (cos 20, 0, -sin 20), z is +y of the base; the origin is
-  // (0.05 + 0.04 sin 20, 0, 0.9 + 0.3 + 0.04 cos 20).
+  // The example chain of docs/CONTRACT.md §Robot file at pan = 0, tilt = 20: the last link's
+  // x axis is (sin 20, 0, cos 20), y is (cos 20, 0, -sin 20), z is +y of the base; the origin
+  // is (0.05 + 0.04 sin 20, 0, 0.9 + 0.3 + 0.04 cos 20).
   const core::KinematicChain chain({{std::nullopt, 0.0, 0.90, 0.05, 0.0},
                                     {std::string("pan"), 0.0, 0.30, 0.0, -90.0},
                                     {std::string("tilt"), -90.0, 0.0, 0.04, 0.0}});

@@ -9,7 +9,7 @@
 
 namespace clickgo::safety::test {
 
-/// The example robot footprint of SPEC §1.
+/// The example robot footprint of docs/CONTRACT.md §Robot file.
 inline core::Polygon2D footprint() {
   return {{0.25, 0.22}, {-0.25, 0.22}, {-0.25, -0.22}, {0.25, -0.22}};
 }

@@ -34,7 +34,8 @@ ParsedArgs parseAgentArgs(int argc, const char* const* argv) {
   AgentOptions o;
   CLI::App app{"clickgo-agent: the ClickGo robot service (simulator or hardware)", "clickgo-agent"};
   app.set_version_flag("--version", clickgo::core::versionLine("clickgo-agent"));
-  app.add_option("--robot", o.robot_file, "Robot file (YAML, SPEC §1)")->required();
+  app.add_option("--robot", o.robot_file, "Robot file (YAML, docs/CONTRACT.md §Robot file)")
+      ->required();
   auto* world = app.add_option("--world", o.world_file, "World file: run the built-in simulator");
   auto* hardware = app.add_option("--hardware", o.hardware_file, "Hardware file: a real robot");
   world->excludes(hardware);
@@ -50,7 +51,8 @@ ParsedArgs parseAgentArgs(int argc, const char* const* argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--sim-noise", o.sim_noise,
                  "Simulator noise: ideal (default) or realistic (camera calibration, joint, "
-                 "odometry and lidar errors of SPEC §2, as clickgo-bench --noise realistic)")
+                 "odometry and lidar errors of docs/CONTRACT.md §Simulator and noise profiles, as "
+                 "clickgo-bench --noise realistic)")
       ->check(CLI::IsMember({"ideal", "realistic"}));
   app.add_option("--sim-seed", o.sim_seed, "Seed of the realistic simulator noise (default 1)")
       ->check(CLI::NonNegativeNumber);

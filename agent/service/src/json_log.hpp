@@ -1,5 +1,6 @@
 #pragma once
-// Internal: the event log of SPEC §3 (JSON lines on stdout with --log-json, else stderr).
+// Internal: the event log of docs/CONTRACT.md §Agent events (JSON lines on stdout with
+// --log-json, else stderr).
 
 #include <mutex>
 #include <nlohmann/json.hpp>

@@ -336,7 +336,8 @@ void phaseAccuracy(const std::string& robot, const std::string& world_file, int 
       throw std::runtime_error(world_file + ": the goal is not in the first frame");
     }
     const std::optional<clickgo::core::Pixel> px = true_px;
-    // The operator's hand: SPEC §2's click noise (sigma 1.5 px) when realistic, from its own
+    // The operator's hand: the realistic profile's click noise (sigma 1.5 px, docs/CONTRACT.md
+    // §Simulator and noise profiles) when realistic, from its own
     // stream (the simulator draws its calibration errors from the seed itself); a whole pixel.
     double du_px = 0.0, dv_px = 0.0;
     if (noise == "realistic") {

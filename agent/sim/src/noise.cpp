@@ -1,5 +1,6 @@
 /// @file noise.cpp
-/// @brief The noise profiles of SPEC §2, drawn once per trial from the seed.
+/// @brief The noise profiles of docs/CONTRACT.md §Simulator and noise profiles, drawn once per
+/// trial from the seed.
 
 #include <stdexcept>
 

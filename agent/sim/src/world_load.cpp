@@ -1,5 +1,6 @@
 /// @file world_load.cpp
-/// @brief Reads and validates the world file of SPEC §2 (keys and defaults in world.hpp).
+/// @brief Reads and validates the world file of docs/CONTRACT.md §World file (keys and
+/// defaults in world.hpp).
 
 #include <yaml-cpp/yaml.h>
 

@@ -102,7 +102,8 @@ class Cli {
 int Cli::parse(int argc, char** argv) {
   CLI::App app{
       "clickgo-calibrate: camera calibration from pictures of a printed checkerboard; writes "
-      "the ROS camera_info YAML a robot file's camera.calibration names (SPEC §1). Exit codes: "
+      "the ROS camera_info YAML a robot file's camera.calibration names (docs/CONTRACT.md "
+      "§Camera calibration file). Exit codes: "
       "0 ok, 2 bad usage, unusable pictures or a degenerate result, 1 output not written.",
       "clickgo-calibrate"};
   app.set_version_flag("--version", clickgo::core::versionLine("clickgo-calibrate"));

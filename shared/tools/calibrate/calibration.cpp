@@ -327,7 +327,8 @@ std::vector<std::string> qualityWarnings(const CalibrationResult& r, const Cover
                    " %, unusual for a camera with square pixels: check that the pictures were "
                    "not resized or cropped, and add more varied views");
   }
-  // The lens model must be invertible over the whole image for pixel -> floor (SPEC §1).
+  // The lens model must be invertible over the whole image for pixel -> floor
+  // (docs/CONTRACT.md §Geometry).
   const core::CameraModel model(static_cast<const core::CameraIntrinsics&>(r));
   const double w = r.width_px - 1.0;
   const double h = r.height_px - 1.0;

@@ -1,7 +1,8 @@
 #pragma once
 /// @file calibration.hpp
 /// @brief Checkerboard camera calibration (pinhole + plumb_bob, OpenCV's calibrateCamera) and
-/// the camera_info YAML of SPEC §1: the library under clickgo-calibrate, so tests can use it.
+/// the camera_info YAML of docs/CONTRACT.md §Camera calibration file: the library under
+/// clickgo-calibrate, so tests can use it.
 
 #include <array>
 #include <opencv2/core.hpp>
@@ -70,8 +71,9 @@ std::vector<std::string> degenerateReasons(const CalibrationResult& result, doub
 std::vector<std::string> qualityWarnings(const CalibrationResult& result, const Coverage& coverage,
                                          const std::vector<std::string>& view_names);
 
-/// @brief The camera_info YAML of SPEC §1 (plus rectification_matrix = identity and
-/// projection_matrix); `comment` lines go first, each prefixed with "# ".
+/// @brief The camera_info YAML of docs/CONTRACT.md §Camera calibration file (plus
+/// rectification_matrix = identity and projection_matrix); `comment` lines go first, each prefixed
+/// with "# ".
 std::string cameraInfoYaml(const CalibrationResult& result, const std::string& camera_name,
                            const std::vector<std::string>& comment);
 

@@ -1,4 +1,5 @@
-// clickgo-calibrate: camera calibration from checkerboard pictures, writing camera_info (SPEC §1).
+// clickgo-calibrate: camera calibration from checkerboard pictures, writing camera_info
+// (docs/CONTRACT.md §Calibrate command line).
 #include <cstdio>
 
 #include "calibrate_cli.hpp"

@@ -1,4 +1,5 @@
-// clickgo-project: pixel -> floor and floor -> pixel for a robot file (SPEC §1).
+// clickgo-project: pixel -> floor and floor -> pixel for a robot file (docs/CONTRACT.md
+// §Project command line).
 #include <cstdio>
 
 #include "project_cli.hpp"

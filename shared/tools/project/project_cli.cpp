@@ -55,7 +55,8 @@ bool parseJoint(const std::string& text, std::string& name, double& deg, std::st
 int runProjectCli(int argc, char** argv, std::FILE* in, std::FILE* out, std::FILE* err) {
   CLI::App app{
       "clickgo-project: pixel -> floor and floor -> pixel through a robot's camera model and "
-      "kinematic chain (SPEC §1). Exit codes: 0 ok, 3 refused, 2 bad usage or configuration.",
+      "kinematic chain (docs/CONTRACT.md §Geometry). Exit codes: 0 ok, 3 refused, 2 bad usage "
+      "or configuration.",
       "clickgo-project"};
   app.set_version_flag("--version", clickgo::core::versionLine("clickgo-project"));
   std::string robot_file;
@@ -63,7 +64,8 @@ int runProjectCli(int argc, char** argv, std::FILE* in, std::FILE* out, std::FIL
   std::vector<double> pixel;
   std::vector<double> ground;
   bool batch = false;
-  app.add_option("--robot", robot_file, "robot YAML file (SPEC §1)")->required();
+  app.add_option("--robot", robot_file, "robot YAML file (docs/CONTRACT.md §Robot file)")
+      ->required();
   app.add_option("--joint", joint_args, "camera joint value NAME=DEG (repeatable)")
       ->take_all()
       ->allow_extra_args(false);

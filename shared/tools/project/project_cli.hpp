@@ -1,6 +1,7 @@
 #pragma once
 /// @file project_cli.hpp
-/// @brief The clickgo-project command (SPEC §1) as a library, so tests can run it in-process.
+/// @brief The clickgo-project command (docs/CONTRACT.md §Project command line) as a library,
+/// so tests can run it in-process.
 
 #include <cstdint>
 #include <cstdio>

@@ -1,5 +1,6 @@
 /// @file qos.cpp
-/// @brief The QoS of every ClickGo stream, in one place (SPEC §5, notes/fastdds.md §2).
+/// @brief The QoS of every ClickGo stream, in one place (docs/CONTRACT.md
+/// §DDS topics and QoS, resources/qos/README.md, notes/fastdds.md §2).
 ///
 /// Matching rules to keep in mind: the writer's durability must be >= the reader's, its
 /// deadline period <= the reader's and its liveliness lease <= the reader's. Every pair below

@@ -1,6 +1,7 @@
 #pragma once
 /// @file qos.hpp
-/// @brief Internal: the QoS of every ClickGo stream (SPEC §5) and of the participant.
+/// @brief Internal: the QoS of every ClickGo stream (docs/CONTRACT.md §DDS topics and QoS)
+/// and of the participant.
 
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>

@@ -1,7 +1,8 @@
 #pragma once
 /// @file runner.hpp
-/// @brief clickgo-bench's trial runner (SPEC §2): the paper's experiments in the simulator,
-/// in-process and faster than real time, with a simulated operator clicking the goal.
+/// @brief clickgo-bench's trial runner (docs/CONTRACT.md §Bench command line): the paper's
+/// experiments in the simulator, in-process and faster than real time, with a simulated
+/// operator clicking the goal.
 
 #include <cstdint>
 #include <functional>
@@ -65,7 +66,7 @@ using RigFactory = std::function<std::unique_ptr<TrialRig>(
 std::unique_ptr<TrialRig> directRig(const sim::World& world, const core::RobotConfig& robot,
                                     const sim::SimOptions& options);
 
-/// @brief One trial (SPEC §2 fields plus diagnostics).
+/// @brief One trial (the fields of docs/CONTRACT.md §Bench JSON plus diagnostics).
 struct TrialResult {
   double dx_m = 0.0, dy_m = 0.0;  ///< final position error in the goal's frame (truth)
   double dyaw_rad = 0.0;
@@ -90,7 +91,7 @@ struct TrialResult {
   double posError() const;
 };
 
-/// @brief Summary over trials (SPEC §2 names).
+/// @brief Summary over trials (the names of docs/CONTRACT.md §Bench JSON).
 struct Summary {
   int trials = 0;
   double mean_pos_err_m = 0.0, max_pos_err_m = 0.0, mean_abs_dyaw_rad = 0.0;

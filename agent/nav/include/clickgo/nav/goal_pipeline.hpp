@@ -1,7 +1,8 @@
 #pragma once
 /// @file goal_pipeline.hpp
-/// @brief Click -> goal (SPEC §3): frame store, projection with the frame's joints and the
-/// pose at its capture, every refusal code, the goal held in the odometry frame.
+/// @brief Click -> goal (docs/CONTRACT.md §Goals and refusals): frame store, projection with
+/// the frame's joints and the pose at its capture, every refusal code, the goal held in the
+/// odometry frame.
 
 #include <cstddef>
 #include <cstdint>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file agent_options.hpp
-/// @brief The clickgo-agent command line of SPEC §3.
+/// @brief The clickgo-agent command line (docs/CONTRACT.md §Agent command line).
 
 #include <cstdint>
 #include <optional>
@@ -19,7 +19,8 @@ struct AgentOptions {
   std::string link_file;         ///< --link FILE: link profile (empty: the LAN link)
   bool log_json = false;         ///< --log-json
   double realtime_factor = 1.0;  ///< --realtime-factor F (> 0)
-  std::string sim_noise = "ideal";  ///< --sim-noise ideal|realistic (SPEC §2 profiles)
+  /// --sim-noise ideal|realistic (docs/CONTRACT.md §Simulator and noise profiles)
+  std::string sim_noise = "ideal";
   std::uint64_t sim_seed = 1;       ///< --sim-seed S: draws the realistic noise
   std::string video_encoding = "jpeg";  ///< --video jpeg|h264 (clickgo/video)
   int video_kbps = 1000;                ///< --video-kbps N: H.264 target, 1000 bit/s

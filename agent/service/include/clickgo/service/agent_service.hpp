@@ -1,7 +1,8 @@
 #pragma once
 /// @file agent_service.hpp
 /// @brief The agent service: owns the simulator, the navigation controller, the safety
-/// supervisor and the DDS node, and runs them (SPEC §3 and §5).
+/// supervisor and the DDS node, and runs them (docs/CONTRACT.md §Agent command line, §Agent
+/// events, §Control rules, §DDS topics and QoS).
 ///
 /// Threads: a control thread steps the simulator against the steady clock scaled by the
 /// realtime factor, feeds sensors to navigation and safety, ticks navigation at 20 Hz (and at
@@ -30,7 +31,7 @@ struct AgentSnapshot {
   double commanded_v_mps = 0.0;  ///< last command sent to the base
   double commanded_w_radps = 0.0;
   double true_v_mps = 0.0;  ///< odometry speed of the base
-  std::string nav_state;    ///< SPEC state word
+  std::string nav_state;    ///< state word (docs/CONTRACT.md §Agent events)
   std::uint64_t goal_id = 0;
   std::string link;  ///< the controller's link: "never" (nobody in control), "up", "lost"
   std::string controller_id;  ///< name of the console in control, empty when none

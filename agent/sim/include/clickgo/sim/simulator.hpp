@@ -1,6 +1,7 @@
 #pragma once
 /// @file simulator.hpp
-/// @brief The built-in simulator (SPEC §2): differential drive, lidar, camera, movers.
+/// @brief The built-in simulator (docs/CONTRACT.md §Simulator and noise profiles):
+/// differential drive, lidar, camera, movers.
 ///
 /// Behaviour worth knowing (the details live in agent/sim/README.md):
 /// - Base: the command is clamped to the TRUE robot's max_speed_mps / max_turn_rate_dps and
@@ -45,12 +46,13 @@
 
 namespace clickgo::sim {
 
-/// @brief The noise profiles of SPEC §2.
+/// @brief The noise profiles of docs/CONTRACT.md §Simulator and noise profiles.
 enum class NoiseKind { ideal, realistic };
 /// Parses "ideal" / "realistic"; throws std::invalid_argument otherwise.
 NoiseKind parseNoiseKind(const std::string& name);
 
-/// The noise of one trial, drawn once from the seed (SPEC §2 "realistic").
+/// The noise of one trial, drawn once from the seed (the "realistic" profile of
+/// docs/CONTRACT.md §Simulator and noise profiles).
 struct NoiseDraw {
   double click_sigma_px = 0.0;
   double fx_scale = 1.0, fy_scale = 1.0;

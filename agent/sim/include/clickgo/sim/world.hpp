@@ -1,6 +1,6 @@
 #pragma once
 /// @file world.hpp
-/// @brief The world file of SPEC §2.
+/// @brief The world file (docs/CONTRACT.md §World file).
 ///
 /// Keys and defaults (everything in metres / degrees as the key names say):
 /// - `name` (default: the file name without extension), `bounds_m` [x_min, x_max, y_min,

@@ -12,7 +12,8 @@
 
 namespace clickgo::core {
 
-/// @brief Why a click or a floor point is refused. The names are the SPEC's codes.
+/// @brief Why a click or a floor point is refused. The names are the contract's codes
+/// (docs/CONTRACT.md §Goals and refusals).
 enum class Refusal {
   none,
   outside_image,
@@ -24,7 +25,7 @@ enum class Refusal {
   unreachable,
 };
 
-/// @brief The SPEC code ("outside_image", ...); "ok" for none.
+/// @brief The contract's code ("outside_image", ...); "ok" for none.
 std::string_view refusalCode(Refusal r);
 /// @brief Plain-language sentence for an operator ("That point is above the horizon").
 std::string_view refusalMessage(Refusal r);

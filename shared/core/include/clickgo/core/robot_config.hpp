@@ -1,6 +1,7 @@
 #pragma once
 /// @file robot_config.hpp
-/// @brief The robot file and camera_info file of SPEC §1, read into typed structs.
+/// @brief The robot file and camera_info file (docs/CONTRACT.md §Robot file, §Camera
+/// calibration file), read into typed structs.
 
 #include <map>
 #include <stdexcept>
@@ -65,10 +66,11 @@ struct RobotConfig {
 CameraIntrinsics loadCameraInfo(const std::string& path);
 /// @brief Reads a robot file (and its calibration). Throws ConfigError naming file and key.
 ///
-/// SPEC §1 refuses a file with a missing key, so every key of the SPEC's robot file shape is
-/// required: robot.{name, footprint_m, max_speed_mps, max_turn_rate_dps, max_accel_mps2},
-/// camera.{calibration, chain, optical_axes, joints_deg, joint_limits_deg}, every chain row's
-/// theta_deg, d_m, a_m, alpha_deg (`joint` is optional: a row without it is fixed),
+/// A file with a missing key is refused (docs/CONTRACT.md §Configuration errors), so every
+/// key of the robot file's shape is required: robot.{name, footprint_m, max_speed_mps,
+/// max_turn_rate_dps, max_accel_mps2}, camera.{calibration, chain, optical_axes, joints_deg,
+/// joint_limits_deg}, every chain row's theta_deg, d_m, a_m, alpha_deg (`joint` is optional:
+/// a row without it is fixed),
 /// joints_deg and joint_limits_deg entries for every chain joint (and no other name),
 /// projection.max_range_m, lidar.{pose.{x_m, y_m, z_m, yaw_deg}, range_max_m, beams}.
 /// Keys outside this shape are ignored (room for extensions). Checks: numbers finite;

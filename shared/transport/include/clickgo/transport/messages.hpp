@@ -1,7 +1,8 @@
 #pragma once
 /// @file messages.hpp
-/// @brief The messages of SPEC §5 as plain C++ values. The transport library converts them
-/// to and from the generated DDS types; nothing outside shared/transport sees those.
+/// @brief The messages of docs/CONTRACT.md §DDS topics and QoS as plain C++ values. The transport
+/// library converts them to and from the generated DDS types; nothing outside shared/transport sees
+/// those.
 ///
 /// Stamps are seconds on the sender's clock (system clock, Unix epoch) unless noted.
 

@@ -4,7 +4,8 @@
 ///
 /// One Node is one DomainParticipant. Per-robot topics live in partition "robot.<robot_id>";
 /// clickgo/robots lives in the default partition. The QoS of every topic is fixed in one
-/// place (qos.cpp) after SPEC §5. Callbacks run on Fast DDS threads: keep them short.
+/// place (qos.cpp) after docs/CONTRACT.md §DDS topics and QoS. Callbacks run on Fast DDS
+/// threads: keep them short.
 ///
 /// Things worth knowing:
 /// - Every sample comes with its Sender: the participant that wrote it, from the RTPS

@@ -297,7 +297,7 @@ TEST(Config, GoodFileReadsIntoTypedStructs) {
   EXPECT_EQ(cfg.lidar.beams, 360);
 }
 
-TEST(Config, EveryKeyOfTheSpecShapeIsRequired) {
+TEST(Config, EveryKeyOfTheRobotFileShapeIsRequired) {
   // docs/CONTRACT.md §Configuration errors: a file with a missing key is refused. Remove each key
   // in turn.
   const std::vector<std::pair<std::string, std::string>> keys{

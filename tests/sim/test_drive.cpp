@@ -256,7 +256,7 @@ TEST(Drive, TheRobotCanHitAMover) {
   EXPECT_LE(sim.truePose().x_m + webot().footprint_m[0].x(), 2.0 - 0.25);
 }
 
-TEST(Noise, IdealIsZeroRealisticFollowsTheSpec) {
+TEST(Noise, IdealIsZeroRealisticFollowsTheContract) {
   const core::RobotConfig r = webot();
   std::mt19937_64 rng(1);
   const NoiseDraw ideal = drawNoise(NoiseKind::ideal, r, rng);

@@ -264,7 +264,7 @@ TEST_F(CalibrateCli, JsonCanGoToStandardOutput) {
   EXPECT_NEAR(j.at("fx").get<double>(), core::loadCameraInfo(yaml).fx, 1e-6);
 }
 
-TEST_F(CalibrateCli, TheFileHasTheSpecKeys) {
+TEST_F(CalibrateCli, TheFileHasTheCameraInfoKeys) {
   const RunResult r = runCalibrate(dir_, kBoardArgs + out("camera.yaml"), goodViews(10));
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string text = readFile(dir_.file("camera.yaml"));

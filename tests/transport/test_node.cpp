@@ -119,7 +119,7 @@ TEST(Logging, NothingGoesToStdout) {
   EXPECT_NE(err.find("refused to send an oversized sample"), std::string::npos) << err;
 }
 
-TEST(Topics, NamesFollowTheSpec) {
+TEST(Topics, NamesFollowTheContract) {
   EXPECT_STREQ(topicName(TopicId::robots), "clickgo/robots");
   EXPECT_STREQ(topicName(TopicId::video), "clickgo/video");
   EXPECT_STREQ(topicName(TopicId::robot_description), "clickgo/robot_description");

@@ -42,7 +42,12 @@ int main(int argc, char** argv) {
   app.add_option("--tls-key", tls_key, "TLS private key (PEM)")->check(CLI::ExistingFile);
   app.add_option("--security", o.security_dir, "DDS Security directory of the relay");
   app.add_option("--hold", o.hold_s, "Seconds the active console keeps its place when gone");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);  // prints the help, the version or the error
+    return rc == 0 ? 0 : 2;
+  }
   if (tls_cert.empty() != tls_key.empty()) {
     std::fprintf(stderr, "clickgo-relay: --tls-cert and --tls-key go together\n");
     return 2;
@@ -85,7 +90,7 @@ int main(int argc, char** argv) {
     relay.poll(steadyNow_s());
   } catch (const clickgo::transport::TransportError& e) {
     std::fprintf(stderr, "clickgo-relay: %s\n", e.what());
-    return 1;
+    return 2;  // cannot start: a port in use, a bad security directory, ...
   }
   return 0;
 }

@@ -8,7 +8,6 @@ target_link_libraries(clickgo_bench_lib
   PRIVATE clickgo_warnings)
 
 add_executable(clickgo-bench src/main.cpp)
-target_compile_definitions(clickgo-bench PRIVATE CLICKGO_RESOURCES="${CLICKGO_RESOURCE_DIR}")
 target_link_libraries(clickgo-bench PRIVATE clickgo_bench_lib CLI11::CLI11 spdlog::spdlog
   clickgo_warnings)
 

@@ -20,5 +20,3 @@ target_include_directories(clickgo_nav PUBLIC
 target_link_libraries(clickgo_nav
   PUBLIC clickgo::core clickgo::driver clickgo::tracking
   PRIVATE opencv_imgproc mrpt::nav mrpt::slam mrpt::maps spdlog::spdlog clickgo_warnings)
-target_compile_definitions(clickgo_nav PUBLIC
-  CLICKGO_NAV_DEFAULT_INI="${CLICKGO_RESOURCE_DIR}/nav/reactive.ini")

@@ -3,6 +3,7 @@ add_library(clickgo_agent_service STATIC
   src/agent_options.cpp
   src/agent_service.cpp
   src/agent_main.cpp
+  src/config_check.cpp
   src/control_arbiter.cpp
   src/inbox.cpp
   src/refusal_log.cpp
@@ -21,8 +22,6 @@ target_link_libraries(clickgo_agent_service
   PUBLIC clickgo::core clickgo::transport clickgo::safety clickgo::hardware clickgo::cycle
   PRIVATE clickgo::sim clickgo::nav clickgo::ros2 clickgo::hw clickgo::video CLI11::CLI11 nlohmann_json::nlohmann_json
           spdlog::spdlog Threads::Threads ${OpenCV_LIBS} clickgo_warnings)
-target_compile_definitions(clickgo_agent_service PRIVATE
-  CLICKGO_RESOURCE_DIR="${CLICKGO_RESOURCE_DIR}")
 
 add_executable(clickgo-agent src/main.cpp)
 target_link_libraries(clickgo-agent PRIVATE clickgo::agent_service clickgo_warnings)

@@ -11,10 +11,14 @@ add_library(clickgo_core STATIC
   src/states.cpp
   src/hardware_config.cpp
   src/yaml_reader.cpp
-  src/robot_config.cpp)
+  src/robot_config.cpp
+  src/resources.cpp)
 add_library(clickgo::core ALIAS clickgo_core)
 target_include_directories(clickgo_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(clickgo_core
   PUBLIC Eigen3::Eigen
   PRIVATE yaml-cpp clickgo_warnings)
+# Resources relative to the programs' directory (no absolute path in any binary).
+target_compile_definitions(clickgo_core PRIVATE
+  CLICKGO_RESOURCE_RELDIR="${CLICKGO_RESOURCE_RELDIR}")

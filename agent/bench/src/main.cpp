@@ -12,6 +12,7 @@
 #include "clickgo/bench/ros2_rig.hpp"
 #include "clickgo/bench/runner.hpp"
 #include "clickgo/bench/suite.hpp"
+#include "clickgo/core/resources.hpp"
 #include "clickgo/core/robot_config.hpp"
 #include "clickgo/core/version.hpp"
 #include "clickgo/sim/world.hpp"
@@ -21,7 +22,7 @@ int main(int argc, char** argv) {
   CLI::App app{"clickgo-bench: ClickGo on the paper's experiments, in the simulator"};
   app.set_version_flag("--version", clickgo::core::versionLine("clickgo-bench"));
   std::string world_file, scenario,
-      robot_file = std::string(CLICKGO_RESOURCES) + "/robots/webot.yaml";
+      robot_file = clickgo::core::resourcePath("robots/webot.yaml");
   std::string noise = "ideal", json_out;
   int trials = 10;
   std::uint64_t seed = 1;
@@ -88,7 +89,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!scenario.empty())
-    world_file = std::string(CLICKGO_RESOURCES) + "/worlds/" + scenario + ".yaml";
+    world_file = clickgo::core::resourcePath("worlds/" + scenario + ".yaml");
   spdlog::set_level(spdlog::level::warn);
   try {
     const core::RobotConfig robot = core::loadRobotConfig(robot_file);

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <utility>
 
+#include "clickgo/core/resources.hpp"
 #include "clickgo/nav/final_approach.hpp"
 #include "clickgo/nav/goal_pipeline.hpp"
 #include "clickgo/nav/goal_refiner.hpp"
@@ -191,7 +192,7 @@ struct Controller::Impl {
         guide(robot),
         refiner(rig) {
     if (config.navigator_ini.empty())
-      config.navigator_ini = CLICKGO_NAV_DEFAULT_INI;
+      config.navigator_ini = core::resourcePath("nav/reactive.ini");
     navigator =
         std::make_unique<ReactiveNavigator>(robot, config.navigator_ini, config.ptg_cache_dir);
   }

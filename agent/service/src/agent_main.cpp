@@ -7,6 +7,7 @@
 #include "clickgo/core/robot_config.hpp"
 #include "hardware_parts.hpp"
 #include "clickgo/service/agent_service.hpp"
+#include "clickgo/service/config_check.hpp"
 #include "clickgo/transport/node.hpp"
 #include "clickgo/transport/shutdown.hpp"
 
@@ -17,6 +18,9 @@ int runAgentMain(int argc, const char* const* argv) {
   if (!args.options) {
     (args.exit_code == 0 ? std::cout : std::cerr) << args.message << '\n';
     return args.exit_code;
+  }
+  if (args.options->check) {
+    return printCheckReport(checkConfiguration(*args.options), std::cout, std::cerr);
   }
   // Stdout carries the JSON event lines: every library's human log goes to stderr.
   spdlog::set_default_logger(spdlog::stderr_color_mt("clickgo-agent"));

@@ -2,19 +2,12 @@
 
 #include <CLI/CLI.hpp>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 
+#include "clickgo/core/resources.hpp"
 #include "clickgo/core/version.hpp"
 
 namespace clickgo::service {
-
-std::string resourceDir() {
-  if (const char* env = std::getenv("CLICKGO_RESOURCES"); env != nullptr && *env != '\0') {
-    return env;
-  }
-  return CLICKGO_RESOURCE_DIR;
-}
 
 std::string resolveResource(const std::string& arg, const std::string& kind) {
   namespace fs = std::filesystem;
@@ -22,7 +15,7 @@ std::string resolveResource(const std::string& arg, const std::string& kind) {
   if (arg.empty() || fs::exists(arg, ec)) {
     return arg;
   }
-  const fs::path candidate = fs::path(resourceDir()) / kind / (arg + ".yaml");
+  const fs::path candidate = fs::path(core::resourceDir()) / kind / (arg + ".yaml");
   if (fs::exists(candidate, ec)) {
     return candidate.string();
   }
@@ -46,6 +39,10 @@ ParsedArgs parseAgentArgs(int argc, const char* const* argv) {
                  "Link profile (YAML, see resources/links): TCP/TLS or a discovery server for "
                  "the internet; default: the LAN (UDP, multicast)");
   app.add_flag("--log-json", o.log_json, "One JSON object per line on stdout for each event");
+  app.add_flag("--check", o.check,
+               "Read and validate every configuration file of this command line (robot, "
+               "camera, world or hardware, navigator, link, security), report, exit 0 or 2; "
+               "starts no DDS");
   app.add_option("--realtime-factor", o.realtime_factor, "Simulation speed (1 = real time)")
       ->check(CLI::PositiveNumber);
   app.add_option("--sim-noise", o.sim_noise,

@@ -18,6 +18,7 @@ struct AgentOptions {
   std::string security_dir;      ///< --security DIR
   std::string link_file;         ///< --link FILE: link profile (empty: the LAN link)
   bool log_json = false;         ///< --log-json
+  bool check = false;            ///< --check: validate the files, start nothing
   double realtime_factor = 1.0;  ///< --realtime-factor F (> 0)
   std::string sim_noise = "ideal";  ///< --sim-noise ideal|realistic (SPEC §2 profiles)
   std::uint64_t sim_seed = 1;       ///< --sim-seed S: draws the realistic noise
@@ -45,9 +46,7 @@ struct ParsedArgs {
 ParsedArgs parseAgentArgs(int argc, const char* const* argv);
 
 /// @brief Resolves a robot or world argument: an existing file as given, otherwise
-/// `<resources>/<kind>/<name>.yaml` when it exists; otherwise the argument unchanged.
+/// `<resources>/<kind>/<name>.yaml` (clickgo::core::resourceDir()) when it exists; otherwise the argument unchanged.
 std::string resolveResource(const std::string& arg, const std::string& kind);
-/// @brief The resources directory (env CLICKGO_RESOURCES, else the source tree's).
-std::string resourceDir();
 
 }  // namespace clickgo::service

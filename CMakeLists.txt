@@ -32,6 +32,8 @@ find_package(Threads REQUIRED)
 set(CLICKGO_RESOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/resources)
 set(CLICKGO_RUNTIME_DIR ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CLICKGO_RUNTIME_DIR})
+# Install layout and the build tree's mirror of it (bin/ + share/clickgo -> resources/).
+include(ClickGoLayout)
 
 add_subdirectory(shared)
 add_subdirectory(idl)
@@ -52,3 +54,5 @@ if(CLICKGO_BUILD_BENCHMARKS)
     message(STATUS "Google Benchmark not found: benchmarks disabled")
   endif()
 endif()
+# install() rules and the Debian packages (CPack DEB), see docs/INSTALL.md.
+include(ClickGoInstall)

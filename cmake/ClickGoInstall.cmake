@@ -18,6 +18,30 @@ foreach(component agent console tools)
   endforeach()
 endforeach()
 
+# ----- man pages, from each program's --help (cmake/ClickGoManPage.cmake) -----
+set(_summary_clickgo-agent "the ClickGo robot agent (simulator or hardware) over DDS")
+set(_summary_clickgo-agent-probe "measure the ClickGo agent's latency, CPU, memory and video")
+set(_summary_clickgo-console "the ClickGo operator console")
+set(_summary_clickgo-project "map pixels to floor points and back for a ClickGo robot file")
+set(_summary_clickgo-calibrate "calibrate a camera from checkerboard pictures")
+set(_summary_clickgo-bench "run the ClickGo navigation trials on the simulator")
+foreach(component agent console tools)
+  foreach(program IN LISTS _${component}_programs)
+    if(TARGET ${program})
+      string(TOUPPER ${program} _upper)
+      set(_page ${CMAKE_BINARY_DIR}/man/${program}.1)
+      install(CODE "execute_process(COMMAND \${CMAKE_COMMAND}
+          -DPROGRAM=$<TARGET_FILE:${program}> -DNAME=${program} -DNAME_UPPER=${_upper}
+          \"-DSUMMARY=${_summary_${program}}\" -DVERSION=${PROJECT_VERSION} -DOUT=${_page}
+          -P ${CMAKE_SOURCE_DIR}/cmake/ClickGoManPage.cmake RESULT_VARIABLE _rc)
+        if(NOT _rc EQUAL 0)
+          message(FATAL_ERROR \"no man page for ${program}\")
+        endif()" COMPONENT ${component})
+      install(FILES ${_page}.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT ${component})
+    endif()
+  endforeach()
+endforeach()
+
 # ----- resources: /usr/share/clickgo (the agent's package; the tools recommend it) -----
 install(DIRECTORY ${_res}/robots ${_res}/worlds ${_res}/nav ${_res}/hardware ${_res}/links
   ${_res}/qos DESTINATION ${CLICKGO_INSTALL_DATADIR} COMPONENT agent)

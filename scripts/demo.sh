@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The README's first command: installs what is missing, builds, then starts a simulated robot
+# The README's first command: installs what is missing, builds the agent and the console
+# (nothing else: no test), then starts a simulated robot
 # (clickgo-agent on a world of resources/worlds/) and the operator console on a free DDS domain.
 # Ctrl-C, or closing the console window, stops both.
 #
@@ -25,7 +26,7 @@ while [ $# -gt 0 ]; do
     --robot) robot="$2"; shift 2 ;;
     --noise) noise="$2"; shift 2 ;;
     --no-build) do_build=0; shift ;;
-    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "demo.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -45,11 +46,23 @@ if [ ! -f "$world_file" ]; then
   exit 2
 fi
 
+build="${CLICKGO_BUILD_DIR:-$root/build}"
 if [ "$do_build" -eq 1 ]; then
   "$root/scripts/install-deps.sh"
-  "$root/scripts/build.sh"
+  # Only what the demo runs: the agent, the console and the libraries they link. The tree is
+  # the one scripts/build.sh and scripts/test.sh use (configured the same way, once), so
+  # their builds reuse this one and the other way round.
+  if [ ! -f "$build/CMakeCache.txt" ]; then
+    launcher=()
+    if command -v ccache >/dev/null 2>&1; then
+      launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+    fi
+    cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE="${CLICKGO_BUILD_TYPE:-Release}" \
+      -DBUILD_TESTING=ON "${launcher[@]}"
+  fi
+  cmake --build "$build" -j "${CLICKGO_JOBS:-$(nproc)}" --target clickgo-agent clickgo-console
 fi
-bin="${CLICKGO_BUILD_DIR:-$root/build}/bin"
+bin="$build/bin"
 for exe in clickgo-agent clickgo-console; do
   if [ ! -x "$bin/$exe" ]; then
     echo "demo.sh: $bin/$exe is missing (did the build fail?)" >&2

@@ -2,6 +2,9 @@
 # clickgo-tools. `cpack -G DEB` in a build tree (scripts/package.sh does it) writes them to
 # CPACK_PACKAGE_DIRECTORY (default BUILD/packages). Why CPack and not debhelper, the layout
 # and the remaining lintian tags: docs/INSTALL.md.
+# cpack (and `make install`) install what is built and build nothing: scripts/package.sh
+# builds the packaged programs first, and the tests run on a built tree.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY TRUE)
 set(_deb ${CMAKE_SOURCE_DIR}/cmake/debian)
 set(_res ${CLICKGO_RESOURCE_DIR})
 
@@ -72,7 +75,7 @@ install(FILES ${_res}/icons/clickgo.png
   RENAME clickgo-console.png COMPONENT console)
 
 # ----- docs: /usr/share/doc/<package>/ with copyright and changelog.Debian.gz -----
-set(_agent_docs README.md docs/INSTALL.md docs/AGENT.md docs/HARDWARE.md docs/SECURITY.md
+set(_agent_docs README.md docs/AGENT.md docs/HARDWARE.md docs/SECURITY.md
   docs/LINK.md docs/PROTOCOL.md docs/LICENSES.md)
 set(_console_docs README.md docs/CONSOLE.md docs/LICENSES.md)
 set(_tools_docs README.md docs/CALIBRATE.md docs/LICENSES.md)
@@ -110,6 +113,11 @@ foreach(component agent console tools)
   set(_docdir ${CLICKGO_INSTALL_DOCDIR}/${CLICKGO_DEB_PACKAGE})
   list(TRANSFORM _${component}_docs PREPEND ${CMAKE_SOURCE_DIR}/ OUTPUT_VARIABLE _docs)
   install(FILES ${_docs} ${_gen}/copyright DESTINATION ${_docdir} COMPONENT ${component})
+  if(component STREQUAL "agent")
+    # The service's guide (lintian: an INSTALL file is for building from source).
+    install(FILES ${CMAKE_SOURCE_DIR}/docs/INSTALL.md DESTINATION ${_docdir} RENAME SERVICE.md
+      COMPONENT agent)
+  endif()
   if(CLICKGO_GZIP)
     # gzip -9n: no name nor time stamp in the file (Debian policy, lintian).
     install(CODE "execute_process(COMMAND ${CLICKGO_GZIP} -9nc ${_gen}/changelog.Debian
@@ -141,27 +149,29 @@ set(CPACK_DEBIAN_AGENT_PACKAGE_NAME clickgo-agent)
 set(CPACK_DEBIAN_AGENT_PACKAGE_SECTION misc)
 set(CPACK_DEBIAN_AGENT_PACKAGE_DEPENDS "adduser, init-system-helpers (>= 1.52)")
 set(CPACK_COMPONENT_AGENT_DESCRIPTION "ClickGo robot agent (click-to-go navigation over DDS)
-The robot side of ClickGo: clickgo-agent drives a robot to the point an operator
-clicks on its camera picture, with MRPT reactive navigation on odometry and lidar,
-and talks to the consoles over Fast DDS. It runs as the systemd service
-clickgo-agent.service (user clickgo, groups dialout and video) with its files in
-/etc/clickgo; as installed it runs the built-in simulator so that a console can
-drive it at once. Also clickgo-agent-probe (the agent's figures) and the robot,
-world, hardware, navigator and link presets in /usr/share/clickgo.")
+The robot side of ClickGo: clickgo-agent drives a robot to the point an
+operator clicks on its camera picture, with MRPT reactive navigation on
+odometry and lidar, and talks to the consoles over Fast DDS. It runs as the
+systemd service clickgo-agent.service (user clickgo, groups dialout and
+video) with its files in /etc/clickgo; as installed it runs the built-in
+simulator so that a console can drive it at once. Also clickgo-agent-probe
+(the agent's figures) and the robot, world, hardware, navigator and link
+presets in /usr/share/clickgo.")
 set(CPACK_DEBIAN_CONSOLE_PACKAGE_NAME clickgo-console)
 set(CPACK_DEBIAN_CONSOLE_PACKAGE_SECTION misc)
 set(CPACK_COMPONENT_CONSOLE_DESCRIPTION "ClickGo operator console (Qt)
-The operator side of ClickGo: shows a robot's video, map and state, sends it to
-the floor point clicked on the video, and drives it with a joystick, keyboard or
-gamepad. Finds robots on the DDS domain; in the desktop's menu as ClickGo Console.")
+The operator side of ClickGo: shows a robot's video, map and state, sends it
+to the floor point clicked on the video, and drives it with a joystick,
+keyboard or gamepad. Finds robots on the DDS domain; in the desktop's menu
+as ClickGo Console.")
 set(CPACK_DEBIAN_TOOLS_PACKAGE_NAME clickgo-tools)
 set(CPACK_DEBIAN_TOOLS_PACKAGE_SECTION misc)
 set(CPACK_DEBIAN_TOOLS_PACKAGE_RECOMMENDS clickgo-agent)
 set(CPACK_COMPONENT_TOOLS_DESCRIPTION "ClickGo command-line tools
 clickgo-project maps pixels to floor points and back for a robot file,
 clickgo-calibrate calibrates a camera from checkerboard pictures, and
-clickgo-bench runs the navigation trials on the simulator. clickgo-bench reads
-the presets that clickgo-agent installs in /usr/share/clickgo.")
+clickgo-bench runs the navigation trials on the simulator. clickgo-bench
+reads the presets that clickgo-agent installs in /usr/share/clickgo.")
 
 # Maintainer scripts and conffiles of the agent.
 set(_ctl ${CMAKE_BINARY_DIR}/debian/clickgo-agent-control)

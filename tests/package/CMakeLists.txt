@@ -20,6 +20,10 @@ add_test(NAME package_systemd_verify COMMAND ${_here}/systemd_verify.sh ${_out}/
 set_tests_properties(package_no_build_paths package_lintian package_systemd_verify PROPERTIES
   FIXTURES_REQUIRED clickgo_packages LABELS package SKIP_RETURN_CODE 77 TIMEOUT 300)
 
+find_program(CLICKGO_STRACE strace)
+if(NOT CLICKGO_STRACE)
+  set(CLICKGO_STRACE "")
+endif()
 add_executable(test_package_installed test_installed.cpp)
 target_link_libraries(test_package_installed PRIVATE clickgo::agent_client clickgo_test_process
   nlohmann_json::nlohmann_json GTest::gtest_main Threads::Threads clickgo_warnings)
@@ -27,7 +31,8 @@ target_compile_definitions(test_package_installed PRIVATE
   CLICKGO_PACKAGE_DIR="${_out}"
   CLICKGO_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   CLICKGO_BINARY_DIR="${CMAKE_BINARY_DIR}"
-  CLICKGO_VERSION="${PROJECT_VERSION}")
+  CLICKGO_VERSION="${PROJECT_VERSION}"
+  CLICKGO_STRACE_BIN="${CLICKGO_STRACE}")
 add_test(NAME package_installed COMMAND test_package_installed)
 set_tests_properties(package_installed PROPERTIES FIXTURES_REQUIRED clickgo_packages
   LABELS package RUN_SERIAL TRUE TIMEOUT 300 ENVIRONMENT "SKIP_DEFAULT_XML=1")

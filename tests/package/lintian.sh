@@ -12,7 +12,7 @@ fi
 mapfile -t tags < <(grep -v '^\s*#' "$allowed" | awk 'NF {print $1}')
 suppress=$(IFS=,; echo "${tags[*]}")
 set +e
-lintian --no-tag-display-limit --fail-on error,warning ${suppress:+--suppress-tags "$suppress"} \
+lintian --tag-display-limit 0 --fail-on error,warning ${suppress:+--suppress-tags "$suppress"} \
   "$out"/*.deb
 rc=$?
 set -e

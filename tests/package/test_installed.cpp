@@ -11,13 +11,14 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -142,8 +143,8 @@ TEST_F(Installed, CheckReadsTheRobotsFilesAndThePresetsAndOpensNoSocket) {
                                    "--link",
                                    share("links/lan.yaml")};
   if (traced) {
-    argv.insert(argv.begin(),
-                {"strace", "-f", "-qq", "-e", "trace=%file,socket", "-o", work_.file("trace")});
+    argv.insert(argv.begin(), {CLICKGO_STRACE_BIN, "-f", "-qq", "-e", "trace=%file,socket", "-o",
+                               work_.file("trace")});
   }
   const int rc = run(argv, work_.file("out"), work_.file("err"), work_.path());
   const std::string out = readFile(work_.file("out"));
@@ -195,8 +196,8 @@ TEST_F(Installed, TheAgentRunsAsTheServiceDoesAndAConsoleDrivesIt) {
       "--log-json",         "--domain", std::to_string(domain), "--robot-id", id};
   const bool traced = haveStrace();
   if (traced) {
-    argv.insert(argv.begin(), {"strace", "-f", "--seccomp-bpf", "-qq", "-e", "trace=%file", "-o",
-                               work_.file("trace")});
+    argv.insert(argv.begin(), {CLICKGO_STRACE_BIN, "-f", "--seccomp-bpf", "-qq", "-e",
+                               "trace=%file", "-o", work_.file("trace")});
   }
   SpawnOptions o;
   o.stdout_file = work_.file("events.jsonl");
@@ -219,7 +220,8 @@ TEST_F(Installed, TheAgentRunsAsTheServiceDoesAndAConsoleDrivesIt) {
   ASSERT_TRUE(waitUntil([&] { return client->latestOdometry().has_value(); }, 20.0));
   const double x0 = client->latestOdometry()->pose.x_m;
   client->startJoystick(0.2, 0.0);
-  const bool moved = waitUntil([&] { return client->latestOdometry()->pose.x_m > x0 + 0.15; }, 30.0);
+  const bool moved =
+      waitUntil([&] { return client->latestOdometry()->pose.x_m > x0 + 0.15; }, 30.0);
   client->stopJoystick();
   EXPECT_TRUE(moved) << "the robot did not move forward under the joystick";
 

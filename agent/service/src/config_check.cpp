@@ -30,7 +30,8 @@ void requireReadable(const fs::path& path, const std::string& file_for_error,
                      const std::string& key) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) {
-    throw core::ConfigError(file_for_error, key, "no file " + path.string());
+    throw core::ConfigError(file_for_error, key,
+                            "no file " + path.string() + " (see docs/SECURITY.md, docs/LINK.md)");
   }
   std::ifstream in(path, std::ios::binary);
   char c = 0;
@@ -78,7 +79,7 @@ void checkSecurity(const std::string& dir, CheckReport& report) {
     throw core::ConfigError(dir, "--security", "not a directory");
   }
   for (const char* name : kSecurityFiles) {
-    requireReadable(fs::path(dir) / name, (fs::path(dir) / name).string(), "");
+    requireReadable(fs::path(dir) / name, dir, name);  // the directory, the missing file
   }
   report.files.push_back({"security", dir, "the six DDS Security files, readable"});
 }

@@ -1,6 +1,13 @@
 # The Debian packages (label `package`): cpack in this build tree, the packages unpacked with
 # dpkg-deb -x, the installed programs run from there with nothing read from the source tree,
 # no source or build path in any installed file, lintian, systemd-analyze verify.
+
+# The library function behind clickgo-agent --check (no packages needed).
+add_executable(test_config_check test_config_check.cpp)
+target_link_libraries(test_config_check PRIVATE clickgo::agent_service clickgo_test_process
+  GTest::gtest_main clickgo_warnings)
+gtest_discover_tests(test_config_check DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "agent")
+
 find_program(CLICKGO_DPKG_DEB dpkg-deb)
 if(NOT CLICKGO_DPKG_DEB OR NOT TARGET clickgo-agent OR NOT TARGET clickgo-console)
   message(STATUS "dpkg-deb or a packaged program missing: package tests disabled")

@@ -60,7 +60,7 @@ if [ "$do_build" -eq 1 ]; then
     cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE="${CLICKGO_BUILD_TYPE:-Release}" \
       -DBUILD_TESTING=ON "${launcher[@]}"
   fi
-  cmake --build "$build" -j "${CLICKGO_JOBS:-$(nproc)}" --target clickgo-agent clickgo-console
+  cmake --build "$build" -j "${CLICKGO_JOBS:-2}" --target clickgo-agent clickgo-console
 fi
 bin="$build/bin"
 for exe in clickgo-agent clickgo-console; do

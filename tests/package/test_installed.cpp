@@ -52,8 +52,21 @@ bool waitUntil(const std::function<bool()>& pred, double timeout_s) {
   return true;
 }
 
+/// strace (found by CMake) and allowed to trace here (a container may forbid ptrace), or
+/// false: then what the programs open is not checked.
 bool haveStrace() {
-  return std::system("strace -V >/dev/null 2>&1") == 0;
+  static const bool usable = [] {
+    std::error_code ec;
+    if (std::string(CLICKGO_STRACE_BIN).empty() || !fs::exists(CLICKGO_STRACE_BIN, ec)) {
+      return false;
+    }
+    SpawnOptions o;
+    o.quiet = true;
+    Child c = test_support::spawn(
+        {CLICKGO_STRACE_BIN, "-f", "--seccomp-bpf", "-qq", "-o", "/dev/null", "/bin/true"}, o);
+    return c.waitExit(30.0) == 0;
+  }();
+  return usable;
 }
 
 /// Runs argv to its end (at most timeout_s) with stdout and stderr in files; the exit code.

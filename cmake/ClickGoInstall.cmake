@@ -9,10 +9,15 @@ set(_deb ${CMAKE_SOURCE_DIR}/cmake/debian)
 set(_res ${CLICKGO_RESOURCE_DIR})
 
 # ----- programs -----
+# The packages of what this tree builds (no console package with -DCLICKGO_BUILD_CONSOLE=OFF).
+set(_components agent tools)
+if(TARGET clickgo-console)
+  set(_components agent console tools)
+endif()
 set(_agent_programs clickgo-agent clickgo-agent-probe)
 set(_console_programs clickgo-console)
 set(_tools_programs clickgo-project clickgo-calibrate clickgo-bench)
-foreach(component agent console tools)
+foreach(component IN LISTS _components)
   foreach(program IN LISTS _${component}_programs)
     if(TARGET ${program})
       install(TARGETS ${program} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
@@ -28,7 +33,7 @@ set(_summary_clickgo-console "the ClickGo operator console")
 set(_summary_clickgo-project "map pixels to floor points and back for a ClickGo robot file")
 set(_summary_clickgo-calibrate "calibrate a camera from checkerboard pictures")
 set(_summary_clickgo-bench "run the ClickGo navigation trials on the simulator")
-foreach(component agent console tools)
+foreach(component IN LISTS _components)
   foreach(program IN LISTS _${component}_programs)
     if(TARGET ${program})
       string(TOUPPER ${program} _upper)
@@ -68,11 +73,13 @@ install(FILES ${_res}/systemd/clickgo-agent.service DESTINATION ${CLICKGO_SYSTEM
   COMPONENT agent)
 
 # ----- the console in the desktop's menu -----
-install(FILES ${_res}/desktop/clickgo-console.desktop
-  DESTINATION ${CMAKE_INSTALL_DATADIR}/applications COMPONENT console)
-install(FILES ${_res}/icons/clickgo.png
-  DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/128x128/apps
-  RENAME clickgo-console.png COMPONENT console)
+if(TARGET clickgo-console)
+  install(FILES ${_res}/desktop/clickgo-console.desktop
+    DESTINATION ${CMAKE_INSTALL_DATADIR}/applications COMPONENT console)
+  install(FILES ${_res}/icons/clickgo.png
+    DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/128x128/apps
+    RENAME clickgo-console.png COMPONENT console)
+endif()
 
 # ----- docs: /usr/share/doc/<package>/ with copyright and changelog.Debian.gz -----
 set(_agent_docs README.md docs/AGENT.md docs/HARDWARE.md docs/SECURITY.md
@@ -105,7 +112,7 @@ if(NOT CLICKGO_DEB_DATE)
   string(TIMESTAMP CLICKGO_DEB_DATE "%a, %d %b %Y %H:%M:%S +0000" UTC)
 endif()
 find_program(CLICKGO_GZIP gzip)
-foreach(component agent console tools)
+foreach(component IN LISTS _components)
   set(CLICKGO_DEB_PACKAGE clickgo-${component})
   set(_gen ${CMAKE_BINARY_DIR}/debian/${CLICKGO_DEB_PACKAGE})
   configure_file(${_deb}/copyright.in ${_gen}/copyright @ONLY)
@@ -135,7 +142,7 @@ set(CPACK_PACKAGE_DIRECTORY ${CMAKE_BINARY_DIR}/packages CACHE PATH "Where cpack
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_RESOURCE_FILE_LICENSE ${CMAKE_SOURCE_DIR}/LICENSE)
 set(CPACK_DEB_COMPONENT_INSTALL ON)
-set(CPACK_COMPONENTS_ALL agent console tools)
+set(CPACK_COMPONENTS_ALL ${_components})
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_RELEASE 1)
 set(CPACK_DEBIAN_PACKAGE_SECTION misc)

@@ -16,6 +16,7 @@ clickgo_add_subdirectory_if_present(tools)
 clickgo_add_subdirectory_if_present(video)
 clickgo_add_subdirectory_if_present(ros2)
 clickgo_add_subdirectory_if_present(net)
+clickgo_add_subdirectory_if_present(package)
 
 # The documentation stands alone: no file of the source tree cites the old out-of-repo
 # specification by section; the contract is docs/CONTRACT.md. The second test runs the same

@@ -13,6 +13,7 @@ add_library(clickgo_nav
   src/goal_refiner.cpp
   src/local_grid.cpp
   src/passage_guide.cpp
+  src/person_yield.cpp
   src/controller.cpp)
 add_library(clickgo::nav ALIAS clickgo_nav)
 target_include_directories(clickgo_nav PUBLIC

@@ -11,7 +11,9 @@ add_executable(test_nav
   test_bench_ros2.cpp
   test_suite.cpp
   test_local_grid.cpp
-  test_passages.cpp)
+  test_passages.cpp
+  test_person_yield.cpp
+  test_people_sim.cpp)
 target_compile_definitions(test_nav PRIVATE
   CLICKGO_TEST_RESOURCES="${CLICKGO_RESOURCE_DIR}"
   CLICKGO_NAV_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -13,6 +13,7 @@
 #include "clickgo/nav/goal_refiner.hpp"
 #include "clickgo/nav/localizer.hpp"
 #include "clickgo/nav/passage_guide.hpp"
+#include "clickgo/nav/person_yield.hpp"
 #include "reactive_navigator.hpp"
 
 namespace clickgo::nav {
@@ -31,6 +32,15 @@ ApproachLimits limitsFor(const core::RobotConfig& r, const ControllerConfig& c) 
   return l;
 }
 
+YieldLimits yieldLimitsFor(const core::RobotConfig& r) {
+  YieldLimits l;
+  l.max_speed_mps = r.max_speed_mps;
+  l.max_turn_rate_radps = core::degToRad(r.max_turn_rate_dps);
+  l.max_accel_mps2 = r.max_accel_mps2;
+  l.max_turn_accel_radps2 = 2.0 * l.max_turn_rate_radps;  // as the safety governor assumes
+  return l;
+}
+
 }  // namespace
 
 struct Controller::Impl {
@@ -45,6 +55,8 @@ struct Controller::Impl {
   std::optional<agent::LidarScan> scan;
   tracking::PeopleTracker tracker;
   PassageGuide guide;
+  PersonYield yielder;
+  bool yielding = false;                  // out of a walking person's way (person_yield.hpp)
   std::optional<core::Pose2D> guide_via;  // the via point the navigator was sent to
   std::function<void(const NavStatusInfo&)> callback;
   GoalRefiner refiner;
@@ -189,6 +201,7 @@ struct Controller::Impl {
         approach(limitsFor(robot, config)),
         tracker(config.tracking),
         guide(robot),
+        yielder(robot.footprint_m, yieldLimitsFor(robot)),
         refiner(rig) {
     if (config.navigator_ini.empty())
       config.navigator_ini = CLICKGO_NAV_DEFAULT_INI;
@@ -253,6 +266,8 @@ struct Controller::Impl {
     stale_since_s = -1.0;
     guide.start(last_pose, status.goal_odom);
     guide_via.reset();
+    yielder.reset();
+    yielding = false;
     if (scan)
       guide.onScan(*scan, localizer.poseAt(scan->stamp_s).value_or(last_pose));
     setState(NavState::navigating, "");
@@ -372,7 +387,16 @@ struct Controller::Impl {
       best_distance_time_s = now;
       detours = 0;
     }
-    travelled_m += std::hypot(pose.x_m - last_pose.x_m, pose.y_m - last_pose.y_m);
+    std::vector<YieldPerson> people;
+    if (config.track_people) {
+      for (const auto& p : tracker.predicted(pose, now))
+        people.push_back({p.position_m, p.velocity_mps, p.radius_m});
+    }
+    const bool people_about = !people.empty();
+    // Giving way to people is not circling; with people walking about the way is longer.
+    const double step_m = std::hypot(pose.x_m - last_pose.x_m, pose.y_m - last_pose.y_m);
+    if (!yielding)
+      travelled_m += people_about ? 0.5 * step_m : step_m;
     last_pose = pose;
     // No circling: a way much longer than the straight line means there is none.
     const double budget_m = 2.0 * start_distance_m + 3.0;
@@ -388,6 +412,40 @@ struct Controller::Impl {
     }
 
     const std::vector<Eigen::Vector2d> obstacles = obstaclesNow(pose);
+    // People: out of the way of someone whose walk reaches the robot even where it stands.
+    const core::Pose2D goal_rel = core::compose(core::inverse(pose), status.goal_odom);
+    const YieldCommand y =
+        yielder.update(pose, people, obstacles, v, w, Eigen::Vector2d(goal_rel.x_m, goal_rel.y_m));
+    if (y.active) {
+      if (!yielding) {
+        yielding = true;
+        navigator->cancel();
+        guide_via.reset();
+        detour_active = false;
+        phase = Phase::reactive;
+        approach.reset();
+        collision_since_s = -1.0;
+        backoff_until_s = -1e9;
+      }
+      best_distance_time_s = now;  // giving way is not being stuck
+      setState(NavState::navigating, "giving way to a person");
+      return {y.v_mps, y.w_radps};
+    }
+    if (yielding) {
+      yielding = false;
+      best_distance_time_s = now;
+      guide.resumeAfterPause();
+      setState(NavState::navigating, "");
+    }
+    return drive(now, dt, pose, v, w, dist, obstacles, people_about);
+  }
+
+  /// The navigation proper (no one to give way to): final approach, passage guide, reactive
+  /// navigator, detours.
+  VelocityCommand drive(double now, double dt, const core::Pose2D& pose, double v, double w,
+                        double dist, const std::vector<Eigen::Vector2d>& obstacles,
+                        bool people_about) {
+    const NavTuning& tune = navigator->tuning();
     if (phase == Phase::reactive && guide.stage() != PassageGuide::Stage::backing) {
       if (dist <= tune.approach_radius_m &&
           approachIsClear(pose, status.goal_odom, robot.footprint_m, obstacles,
@@ -439,6 +497,13 @@ struct Controller::Impl {
       navigator->navigateTo(status.goal_odom);
     navigator->setObstacles(obstacles, robot.lidar.z_m, true);
     const NavStep s = navigator->step();
+    if (s.kind == NavStep::Kind::failed && people_about &&
+        s.reason.rfind("target blocked", 0) == 0) {
+      // Someone walking about stands between the robot and the goal for now: try again
+      // (the stuck timer bounds the retries).
+      navigator->cancel();
+      return {};
+    }
     if (s.kind == NavStep::Kind::failed) {
       finish(NavState::failed, s.reason);
       return {};

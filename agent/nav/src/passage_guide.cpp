@@ -78,6 +78,18 @@ void PassageGuide::moveGoal(const core::Pose2D& goal) {
   need_plan_ = true;
 }
 
+void PassageGuide::resumeAfterPause() {
+  if (stage_ == Stage::inactive)
+    return;
+  if (stage_ == Stage::traverse || stage_ == Stage::backing)
+    stage_ = Stage::to_pre;  // chooseStage decides again (on the axis: traverse)
+  need_plan_ = true;
+  no_path_since_s_ = -1.0;
+  blocked_since_s_ = -1.0;
+  stage_best_m_ = 1e9;
+  stage_best_s_ = -1.0;
+}
+
 void PassageGuide::onScan(const agent::LidarScan& scan, const core::Pose2D& scan_pose,
                           const std::vector<bool>& person_beams) {
   if (stage_ == Stage::inactive || grid_.empty())

@@ -268,6 +268,27 @@ GovernedCommand VelocityGovernor::govern(double v_mps, double w_radps, double no
       }
     }
   }
+  // 2a. Slowly toward people who stand (or turn round): they may step toward the robot at
+  // any moment, and the robot must be able to stop before they meet.
+  if (!people_.empty() && std::abs(v) > 1e-9 && config_.people_slow_zone_m > 0.0) {
+    const Eigen::Vector2d heading(v > 0.0 ? 1.0 : -1.0, 0.0);
+    double cap = config_.max_speed_mps;
+    for (const MovingDisc& d : people_) {
+      if (d.position_m.dot(heading) <= 0.0 || d.velocity_mps.norm() > config_.people_still_mps)
+        continue;  // behind the way the robot goes, or walking (their sweep is checked below)
+      const double gap = distanceToPolygon(footprint_m_, d.position_m) - d.radius_m;
+      const double f =
+          std::clamp((gap - config_.people_margin_m) / config_.people_slow_zone_m, 0.0, 1.0);
+      cap = std::min(
+          cap, config_.people_slow_mps + f * (config_.max_speed_mps - config_.people_slow_mps));
+    }
+    if (std::abs(v) > cap) {
+      const double scale = cap / std::abs(v);
+      v *= scale;
+      w *= scale;
+      raise(Limit::slow_zone);
+    }
+  }
   // 2b. People: keep out of where they will be (same curvature, slower, stopped, or back).
   // Someone against the robot already (within the margin now): hold still until they step
   // away; any move would be one into them, or one they follow into.
@@ -298,14 +319,24 @@ GovernedCommand VelocityGovernor::govern(double v_mps, double w_radps, double no
       }
     }
     if (!found) {
-      // Nothing keeps clear, not even standing still: someone walks at the robot. Back off
-      // if that keeps clear all the way; else stand still, so that the robot is not what
-      // moves into anyone.
-      best_v = 0.0;
-      const double back = -config_.back_off_mps;
-      if (std::abs(v) > 1e-9 && !std::isfinite(personHitTime(back, 0.0)) &&
-          freeDistance(back, 0.0, 0.3) > 0.3) {
-        best_v = back;
+      // Nothing keeps clear, not even standing still: someone walks at the robot. A command
+      // that gets out of their way (it meets them clearly later than standing would, and
+      // later than the robot needs to brake to rest) is kept: the next cycles stop the robot
+      // in time if the person comes anyway. Else back off if that keeps clear all the way;
+      // else stand still, so that the robot is not what moves into anyone.
+      const double hit_cmd = personHitTime(v, w);
+      const double hit_still = personHitTime(0.0, 0.0);
+      const double brake_s = std::abs(v) / std::max(config_.max_accel_mps2, 1e-3);
+      if (hit_cmd >= hit_still + config_.escape_gain_s &&
+          hit_cmd >= brake_s + config_.escape_reserve_s) {
+        best_v = v;
+      } else {
+        best_v = 0.0;
+        const double back = -config_.back_off_mps;
+        if (std::abs(v) > 1e-9 && !std::isfinite(personHitTime(back, 0.0)) &&
+            freeDistance(back, 0.0, 0.3) > 0.3) {
+          best_v = back;
+        }
       }
     }
     if (best_v != v) {

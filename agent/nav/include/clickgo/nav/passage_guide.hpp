@@ -62,6 +62,10 @@ class PassageGuide {
   void stop();
   /// The goal moved (refinement): the same grid, planned again.
   void moveGoal(const core::Pose2D& goal);
+  /// The robot was driven by something else for a while (it gave way to a person): the same
+  /// grid, planned again from where it is, its timers restarted; a passage it was driving
+  /// through is approached again.
+  void resumeAfterPause();
   /// A scan taken at `scan_pose` (odometry frame). `person_beams` (empty, or one flag per
   /// beam of the scan): beams that end on a person (PeopleTracker::personBeams) only clear the
   /// grid, so a person in a doorway is not a wall in the search.

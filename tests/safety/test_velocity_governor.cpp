@@ -197,6 +197,44 @@ TEST(VelocityGovernor, PointsInsideTheFootprintAreIgnored) {
   EXPECT_NEAR(settle(g, 0.3, 0.0, t).v_mps, 0.3, 1e-9);
 }
 
+TEST(VelocityGovernorPeople, AWayOutOfAWalkersLineIsKeptWalkingAtThemIsNot) {
+  // Someone walks straight at the robot from 1.8 m at 1.2 m/s: standing still is in their way.
+  VelocityGovernor g(footprint(), config());
+  g.setPeople({{{1.8, 0.0}, {-1.2, 0.0}, 0.25}});
+  const double still = g.personHitTime(0.0, 0.0);
+  const double backing = g.personHitTime(-0.3, 0.0);
+  ASSERT_LT(still, 1.1);
+  ASSERT_TRUE(std::isfinite(backing));  // backing off does not keep clear either ...
+  ASSERT_GT(backing, still + 0.25);     // ... but meets them later, after braking to rest
+  double t = 0.0;
+  const GovernedCommand back = settle(g, -0.3, 0.0, t);
+  EXPECT_NEAR(back.v_mps, -0.3, 1e-9);  // kept (before: stand still)
+  // Driving at them meets them sooner than standing: not kept.
+  g.reset();
+  const GovernedCommand at = settle(g, 0.4, 0.0, t);
+  EXPECT_LE(at.v_mps, 0.0);
+  EXPECT_TRUE(at.yielding);
+}
+
+TEST(VelocityGovernorPeople, SlowTowardSomeoneWhoStandsNotAwayFromThem) {
+  GovernorConfig c = config();
+  VelocityGovernor g(footprint(), c);
+  // Someone standing 0.35 m ahead and to the left of the robot's front (beside its way).
+  g.setPeople({{{0.6, 0.6}, {0.0, 0.0}, 0.25}});
+  double t = 0.0;
+  const GovernedCommand toward = settle(g, 0.4, 0.0, t);
+  EXPECT_GT(toward.v_mps, 0.0);
+  EXPECT_LT(toward.v_mps, 0.3);
+  // Driving away from them (backwards) is not slowed.
+  g.reset();
+  const GovernedCommand away = settle(g, -0.4, 0.0, t);
+  EXPECT_NEAR(away.v_mps, -0.4, 1e-9);
+  // Far from them: full speed.
+  g.setPeople({{{3.0, 1.5}, {0.0, 0.0}, 0.25}});
+  g.reset();
+  EXPECT_NEAR(settle(g, 0.4, 0.0, t).v_mps, 0.4, 1e-9);
+}
+
 TEST(PointInPolygon, Square) {
   const auto fp = footprint();
   EXPECT_TRUE(core::pointInPolygon(fp, {0.0, 0.0}));

@@ -199,7 +199,9 @@ TEST(VelocityGovernor, PointsInsideTheFootprintAreIgnored) {
 
 TEST(VelocityGovernorPeople, AWayOutOfAWalkersLineIsKeptWalkingAtThemIsNot) {
   // Someone walks straight at the robot from 1.8 m at 1.2 m/s: standing still is in their way.
-  VelocityGovernor g(footprint(), config());
+  GovernorConfig c = config();
+  c.escape_people = true;
+  VelocityGovernor g(footprint(), c);
   g.setPeople({{{1.8, 0.0}, {-1.2, 0.0}, 0.25}});
   const double still = g.personHitTime(0.0, 0.0);
   const double backing = g.personHitTime(-0.3, 0.0);
@@ -208,7 +210,11 @@ TEST(VelocityGovernorPeople, AWayOutOfAWalkersLineIsKeptWalkingAtThemIsNot) {
   ASSERT_GT(backing, still + 0.25);     // ... but meets them later, after braking to rest
   double t = 0.0;
   const GovernedCommand back = settle(g, -0.3, 0.0, t);
-  EXPECT_NEAR(back.v_mps, -0.3, 1e-9);  // kept (before: stand still)
+  EXPECT_NEAR(back.v_mps, -0.3, 1e-9);  // kept (without escape_people: stand still)
+  c.escape_people = false;
+  VelocityGovernor plain(footprint(), c);
+  plain.setPeople({{{1.8, 0.0}, {-1.2, 0.0}, 0.25}});
+  EXPECT_EQ(settle(plain, -0.3, 0.0, t).v_mps, 0.0);
   // Driving at them meets them sooner than standing: not kept.
   g.reset();
   const GovernedCommand at = settle(g, 0.4, 0.0, t);
@@ -218,6 +224,7 @@ TEST(VelocityGovernorPeople, AWayOutOfAWalkersLineIsKeptWalkingAtThemIsNot) {
 
 TEST(VelocityGovernorPeople, SlowTowardSomeoneWhoStandsNotAwayFromThem) {
   GovernorConfig c = config();
+  c.people_slow_zone_m = 0.5;
   VelocityGovernor g(footprint(), c);
   // Someone standing 0.35 m ahead and to the left of the robot's front (beside its way).
   g.setPeople({{{0.6, 0.6}, {0.0, 0.0}, 0.25}});

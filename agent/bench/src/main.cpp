@@ -63,6 +63,10 @@ int main(int argc, char** argv) {
                "the paper's rows beside them on its worlds");
   app.add_flag("--direct-goal", direct_goal,
                "give the world's goal on the floor instead of a simulated click");
+  bool give_way = false;
+  app.add_flag("--give-way", give_way,
+               "the robot gets out of the way of people who keep walking (experimental, off "
+               "by default: see docs/FIGURES.md, \"Giving way\")");
   std::string via = "direct";
   app.add_option("--via", via,
                  "direct: the simulator is the agent's driver; ros2: the simulator served as a "
@@ -96,6 +100,7 @@ int main(int argc, char** argv) {
     options.noise = sim::parseNoiseKind(noise);
     options.seed = seed;
     options.operator_click = !direct_goal;
+    options.give_way = give_way;
     options.navigator_ini = nav_config;
     options.via = via;
     const bench::RigFactory rig = via == "ros2" ? bench::ros2Rig(ros2) : bench::RigFactory{};

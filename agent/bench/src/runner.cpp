@@ -110,6 +110,11 @@ TrialResult runTrial(const sim::World& world, const core::RobotConfig& robot,
   cc.controller.ptg_cache_dir = options.ptg_cache_dir;
   cc.controller.use_scan_matching = options.use_scan_matching;
   cc.safety = cycle::safetyConfigFor(robot);
+  if (options.give_way) {
+    cc.controller.give_way = true;
+    cc.safety.governor.escape_people = true;
+    cc.safety.governor.people_slow_zone_m = 0.5;
+  }
   cc.nav_period_s = options.control_period_s;
   const auto t_init = WallClock::now();
   cycle::ControlCycle loop(rig->driver(), robot, rig->sensorClock(), rig->sensorClock(), cc);

@@ -128,7 +128,8 @@ FamilySummary summarizeFamily(const FamilyRun& run) {
 
 std::string rerunCommand(const std::string& family, const RunOptions& options, int index) {
   return "clickgo-bench --suite " + family + " --seed " + std::to_string(options.seed) +
-         " --noise " + noiseName(options.noise) + " --only-trial " + std::to_string(index);
+         " --noise " + noiseName(options.noise) + " --only-trial " + std::to_string(index) +
+         (options.give_way ? " --give-way" : "");
 }
 
 std::string familyTable(const FamilyRun& run, const FamilySummary& s, const RunOptions& options) {

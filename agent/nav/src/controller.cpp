@@ -396,7 +396,7 @@ struct Controller::Impl {
     // Giving way to people is not circling; with people walking about the way is longer.
     const double step_m = std::hypot(pose.x_m - last_pose.x_m, pose.y_m - last_pose.y_m);
     if (!yielding)
-      travelled_m += people_about ? 0.5 * step_m : step_m;
+      travelled_m += people_about && config.give_way ? 0.5 * step_m : step_m;
     last_pose = pose;
     // No circling: a way much longer than the straight line means there is none.
     const double budget_m = 2.0 * start_distance_m + 3.0;
@@ -414,8 +414,10 @@ struct Controller::Impl {
     const std::vector<Eigen::Vector2d> obstacles = obstaclesNow(pose);
     // People: out of the way of someone whose walk reaches the robot even where it stands.
     const core::Pose2D goal_rel = core::compose(core::inverse(pose), status.goal_odom);
-    const YieldCommand y =
-        yielder.update(pose, people, obstacles, v, w, Eigen::Vector2d(goal_rel.x_m, goal_rel.y_m));
+    const YieldCommand y = config.give_way
+                               ? yielder.update(pose, people, obstacles, v, w,
+                                                Eigen::Vector2d(goal_rel.x_m, goal_rel.y_m))
+                               : YieldCommand{};
     if (y.active) {
       if (!yielding) {
         yielding = true;
@@ -497,7 +499,7 @@ struct Controller::Impl {
       navigator->navigateTo(status.goal_odom);
     navigator->setObstacles(obstacles, robot.lidar.z_m, true);
     const NavStep s = navigator->step();
-    if (s.kind == NavStep::Kind::failed && people_about &&
+    if (s.kind == NavStep::Kind::failed && people_about && config.give_way &&
         s.reason.rfind("target blocked", 0) == 0) {
       // Someone walking about stands between the robot and the goal for now: try again
       // (the stuck timer bounds the retries).

@@ -327,7 +327,7 @@ GovernedCommand VelocityGovernor::govern(double v_mps, double w_radps, double no
       const double hit_cmd = personHitTime(v, w);
       const double hit_still = personHitTime(0.0, 0.0);
       const double brake_s = std::abs(v) / std::max(config_.max_accel_mps2, 1e-3);
-      if (hit_cmd >= hit_still + config_.escape_gain_s &&
+      if (config_.escape_people && hit_cmd >= hit_still + config_.escape_gain_s &&
           hit_cmd >= brake_s + config_.escape_reserve_s) {
         best_v = v;
       } else {

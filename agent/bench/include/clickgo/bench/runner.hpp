@@ -30,6 +30,9 @@ struct RunOptions {
   bool use_scan_matching = true;
   bool operator_click = true;  ///< false: the goal is given on the floor (no camera)
   std::string via = "direct";  ///< the rig, for the report: direct | ros2
+  /// The controller gives way to people who keep walking (ControllerConfig::give_way, with
+  /// the governor's escape_people and a 0.5 m slow zone toward people who stand).
+  bool give_way = false;
 };
 
 /// @brief What a trial drives: the simulated robot, directly (the simulator is the driver)

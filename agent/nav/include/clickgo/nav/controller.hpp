@@ -73,6 +73,12 @@ struct ControllerConfig {
   /// obstacles, it swerved to pass in front of people (tried: 60-80 % success instead of
   /// 100 % on a crossing person); waiting behind the crossing line is what people expect.
   bool track_people = true;
+  /// Get out of the way of someone whose walk reaches the robot even where it stands
+  /// (person_yield.hpp), before navigating; with people about, retry a target blocked by
+  /// them and count travel half. Off by default: on the people suite it did not pay
+  /// (docs/FIGURES.md, "Giving way"); it wants the governor's escape_people and
+  /// people_slow_zone_m too (clickgo-bench --give-way sets all three).
+  bool give_way = false;
   tracking::TrackerConfig tracking;
 };
 

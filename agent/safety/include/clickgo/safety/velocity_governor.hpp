@@ -29,15 +29,17 @@ struct GovernorConfig {
   double people_horizon_s = 1.5;  ///< how far ahead the robot keeps out of people's way
   double people_margin_m = 0.1;   ///< kept between the footprint and a person, meanwhile
   double back_off_mps = 0.15;     ///< backing off from a person heading into the robot
-  /// When standing still is in a person's way too, a command that meets them no sooner than
+  /// escape_people: when standing still is in a person's way too, a command that meets them
+  /// no sooner than
   /// escape_gain_s after standing would, and no sooner than the robot can brake to rest plus
   /// escape_reserve_s, is kept (it gets the robot out of their way; a later cycle stops it in
   /// time if the person comes anyway).
+  bool escape_people = false;  ///< off: standing still or backing off only
   double escape_gain_s = 0.2;
   /// Toward a person who stands (slower than people_still_mps: stopped, or turning round)
   /// closer than people_margin_m + people_slow_zone_m, the speed drops linearly to
   /// people_slow_mps (the robot can stop at once if they step toward it).
-  double people_slow_zone_m = 0.5;
+  double people_slow_zone_m = 0.0;  ///< 0: off
   double people_slow_mps = 0.15;
   double people_still_mps = 0.3;
   double escape_reserve_s = 0.6;
@@ -88,8 +90,8 @@ class VelocityGovernor {
   /// following the command must keep people_margin_m from every person at every moment.
   /// The fastest of the command, 3/4, 1/2 and 1/4 of it, or a stop, that does is taken;
   /// when even standing still would be in a person's way, the command itself if it gets out
-  /// of their way (meets them escape_gain_s later than standing, and later than braking to
-  /// rest plus escape_reserve_s: the navigator's step aside), else backing off slowly if that
+  /// of their way (with escape_people: it meets them escape_gain_s later than standing, and
+  /// later than braking to rest plus escape_reserve_s), else backing off slowly if that
   /// keeps clear all the way (and the lidar sees the way behind free), else standing still:
   /// the robot is never what moves into a person it could have kept clear of. With someone
   /// within people_margin_m already (against the robot), it holds still until they step

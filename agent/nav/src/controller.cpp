@@ -387,8 +387,8 @@ struct Controller::Impl {
       best_distance_time_s = now;
       detours = 0;
     }
-    std::vector<YieldPerson> people;
-    if (config.track_people) {
+    std::vector<YieldPerson> people;  // only giving way needs them here
+    if (config.track_people && config.give_way) {
       for (const auto& p : tracker.predicted(pose, now))
         people.push_back({p.position_m, p.velocity_mps, p.radius_m});
     }
@@ -396,7 +396,7 @@ struct Controller::Impl {
     // Giving way to people is not circling; with people walking about the way is longer.
     const double step_m = std::hypot(pose.x_m - last_pose.x_m, pose.y_m - last_pose.y_m);
     if (!yielding)
-      travelled_m += people_about && config.give_way ? 0.5 * step_m : step_m;
+      travelled_m += people_about ? 0.5 * step_m : step_m;
     last_pose = pose;
     // No circling: a way much longer than the straight line means there is none.
     const double budget_m = 2.0 * start_distance_m + 3.0;

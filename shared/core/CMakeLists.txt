@@ -10,6 +10,8 @@ add_library(clickgo_core STATIC
   src/goal_check.cpp
   src/states.cpp
   src/hardware_config.cpp
+  src/config_file.cpp
+  src/user_cache.cpp
   src/yaml_reader.cpp
   src/robot_config.cpp)
 add_library(clickgo::core ALIAS clickgo_core)

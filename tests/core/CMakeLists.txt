@@ -16,7 +16,8 @@ add_executable(test_core
   test_config.cpp
   test_hardware_config.cpp
   test_presets.cpp
-  test_independent.cpp)
+  test_independent.cpp
+  test_config_file.cpp)
 target_link_libraries(test_core PRIVATE clickgo_core_test_support GTest::gtest_main
   clickgo_warnings)
 gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60)

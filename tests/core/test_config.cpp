@@ -239,6 +239,37 @@ const std::vector<BrokenCase> kBroken{
     {"robot_only_comments", false, std::string(kRobot), "# nothing here\n", "", "empty"},
     {"camera_empty", true, std::string(kCamera), "", "", "empty"},
     {"robot_top_level_list", false, std::string(kRobot), "- a\n- b\n", "", "map"},
+    // Keys given twice (yaml-cpp would read the first and drop the second without a word).
+    {"robot_duplicate_key", false, "  max_speed_mps: 0.4\n",
+     "  max_speed_mps: 0.4\n  max_speed_mps: 3.0\n", "robot.max_speed_mps", "given twice"},
+    {"robot_duplicate_section", false, "projection:\n",
+     "projection: {max_range_m: 9}\nprojection:\n", "projection", "given twice (line "},
+    {"robot_duplicate_in_flow_map", false, "pose: {x_m: 0.15,", "pose: {x_m: 0.15, x_m: 0.2,",
+     "lidar.pose.x_m", "given twice"},
+    {"camera_duplicate_key", true, "camera_name: testcam\n",
+     "camera_name: testcam\ncamera_name: other\n", "camera_name", "given twice"},
+    {"camera_duplicate_in_matrix", true, "  rows: 1\n", "  rows: 1\n  rows: 5\n",
+     "distortion_coefficients.rows", "given twice"},
+    // Unknown keys (a misspelt or invented limit must not be ignored).
+    {"robot_unknown_top_key", false, "projection:\n",
+     "extension_section: {anything: 1}\nprojection:\n", "extension_section", "unknown key"},
+    {"robot_unknown_robot_key", false, "  max_speed_mps: 0.4\n",
+     "  max_speed_mps: 0.4\n  max_reverse_speed_mps: 0.1\n", "robot.max_reverse_speed_mps",
+     "unknown key (known here: name, footprint_m,"},
+    {"robot_unknown_camera_key", false, "  calibration: cam.yaml\n",
+     "  calibration: cam.yaml\n  calibraton: other.yaml\n", "camera.calibraton", "unknown key"},
+    {"robot_unknown_chain_key", false, "{theta_deg: 0, d_m: 0.90,",
+     "{theta_deg: 0, d_mm: 1, d_m: 0.90,", "camera.chain[0].d_mm", "unknown key"},
+    {"robot_unknown_lidar_key", false, "  beams: 360\n", "  beams: 360\n  fov_deg: 270\n",
+     "lidar.fov_deg", "unknown key"},
+    {"robot_unknown_pose_key", false, "yaw_deg: 0}", "yaw_deg: 0, pitch_deg: 3}",
+     "lidar.pose.pitch_deg", "unknown key"},
+    {"robot_unknown_projection_key", false, "  max_range_m: 6.0\n",
+     "  max_range_m: 6.0\n  min_range_m: 0.5\n", "projection.min_range_m", "unknown key"},
+    {"camera_unknown_key", true, "camera_name: testcam\n", "camera_name: testcam\nlens: wide\n",
+     "lens", "unknown key"},
+    {"camera_unknown_matrix_key", true, "  rows: 3\n  cols: 4\n",
+     "  rows: 3\n  cols: 4\n  step: 1\n", "projection_matrix.step", "unknown key"},
 };
 
 void PrintTo(const BrokenCase& c, std::ostream* os) {
@@ -341,14 +372,12 @@ TEST(Config, EveryKeyOfTheSpecShapeIsRequired) {
   }
 }
 
-TEST(Config, FixedRowsExtraKeysAndClockwiseFootprint) {
-  // A row without `joint` is fixed; unknown keys are ignored; a clockwise footprint is
-  // stored counter-clockwise.
+TEST(Config, FixedRowsAndClockwiseFootprint) {
+  // A row without `joint` is fixed; a clockwise footprint is stored counter-clockwise.
+  // (Unknown keys, once ignored, are refused: see the BrokenFile cases robot_unknown_*.)
   std::string text =
       replaced(kRobot, "[[0.25, 0.22], [-0.25, 0.22], [-0.25, -0.22], [0.25, -0.22]]",
                "[[0.25, -0.22], [-0.25, -0.22], [-0.25, 0.22], [0.25, 0.22]]");
-  text = replaced(text, "  name: testbot\n", "  name: testbot\n  model: webot-2\n");
-  text += "extension_section: {anything: 1}\n";
   TempDir dir;
   const std::string robot = dir.write("robot.yaml", text);
   dir.write("cam.yaml", kCamera);

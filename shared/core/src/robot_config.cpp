@@ -59,6 +59,7 @@ std::vector<double> readMatrix(const Field& f, int rows, int cols, bool allow_tr
   for (size_t i = 0; i < data.size(); ++i) {
     values.push_back(data.at(i).asDouble());
   }
+  f.refuseUnknownKeys({"rows", "cols", "data"});
   return values;
 }
 
@@ -142,6 +143,7 @@ std::vector<DhRow> readChain(const Field& f) {
     row.d_m = r.required("d_m").asDouble();
     row.a_m = r.required("a_m").asDouble();
     row.alpha_deg = r.required("alpha_deg").asDouble();
+    r.refuseUnknownKeys({"joint", "theta_deg", "d_m", "a_m", "alpha_deg"});
     rows.push_back(row);
   }
   return rows;
@@ -233,6 +235,9 @@ CameraIntrinsics loadCameraInfo(const std::string& path) {
   if (proj.present()) {
     (void)readMatrix(proj, 3, 4, false);
   }
+  root.refuseUnknownKeys({"image_width", "image_height", "camera_name", "camera_matrix",
+                          "distortion_model", "distortion_coefficients", "rectification_matrix",
+                          "projection_matrix"});
   return k;
 }
 
@@ -324,6 +329,15 @@ RobotConfig loadRobotConfig(const std::string& path) {
   if (cfg.lidar.beams <= 0) {
     beams.fail("must be > 0, got " + std::to_string(cfg.lidar.beams));
   }
+  // Every required key was read; anything else is refused (not ignored) by name.
+  root.refuseUnknownKeys({"robot", "camera", "projection", "lidar"});
+  robot.refuseUnknownKeys(
+      {"name", "footprint_m", "max_speed_mps", "max_turn_rate_dps", "max_accel_mps2"});
+  camera.refuseUnknownKeys(
+      {"calibration", "chain", "optical_axes", "joints_deg", "joint_limits_deg"});
+  projection.refuseUnknownKeys({"max_range_m"});
+  lidar.refuseUnknownKeys({"pose", "range_max_m", "beams"});
+  pose.refuseUnknownKeys({"x_m", "y_m", "z_m", "yaw_deg"});
   return cfg;
 }
 

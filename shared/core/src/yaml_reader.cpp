@@ -1,8 +1,10 @@
 #include "yaml_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
+#include <map>
+
+#include "clickgo/core/config_file.hpp"
 
 namespace clickgo::core::detail {
 namespace {
@@ -81,6 +83,20 @@ std::vector<std::string> Field::mapKeys() const {
   return keys;
 }
 
+void Field::refuseUnknownKeys(const std::vector<std::string>& known) const {
+  for (const auto& name : mapKeys()) {
+    if (std::find(known.begin(), known.end(), name) != known.end()) {
+      continue;
+    }
+    std::string list;
+    for (const auto& k : known) {
+      list += (list.empty() ? "" : ", ") + k;
+    }
+    Field(file_, key_.empty() ? name : key_ + "." + name, node_[name])
+        .fail("unknown key (known here: " + list + ")");
+  }
+}
+
 double Field::asDouble() const {
   if (!node_.IsDefined() || node_.IsNull()) {
     fail("missing value");
@@ -126,14 +142,58 @@ std::string Field::asString() const {
 
 namespace clickgo::core {
 
-YAML::Node loadYamlFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw ConfigError(path, "", "cannot open the file (missing or unreadable)");
+namespace {
+
+// A document may not nest deeper than this, nor hold more nodes once aliases are expanded
+// (a "billion laughs" file of a few hundred bytes expands to 10^9 nodes).
+constexpr int kMaxDepth = 64;
+constexpr std::size_t kMaxNodes = 200000;
+
+std::string childKey(const std::string& parent, const std::string& name) {
+  return parent.empty() ? name : parent + "." + name;
+}
+
+/// Refuses a key given twice in one map, anywhere in the document (yaml-cpp keeps both and
+/// reads the first, so the second would be silently ignored).
+void refuseDuplicateKeys(const YAML::Node& n, const std::string& path, const std::string& key,
+                         int depth, std::size_t& nodes) {
+  if (++nodes > kMaxNodes) {
+    throw ConfigError(path, key,
+                      "the document holds over " + std::to_string(kMaxNodes) +
+                          " values (aliases expanded): not a configuration file");
   }
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  if (depth > kMaxDepth) {
+    throw ConfigError(path, key, "nested deeper than " + std::to_string(kMaxDepth) + " levels");
+  }
+  if (n.IsMap()) {
+    std::map<std::string, int> seen;  // key -> line (1-based)
+    for (const auto& kv : n) {
+      if (!kv.first.IsScalar()) {
+        refuseDuplicateKeys(kv.second, path, key, depth + 1, nodes);
+        continue;
+      }
+      const std::string& name = kv.first.Scalar();
+      const int line = kv.first.Mark().line + 1;
+      const auto [it, fresh] = seen.emplace(name, line);
+      if (!fresh) {
+        throw ConfigError(path, childKey(key, name),
+                          "the key is given twice (line " + std::to_string(it->second) +
+                              " and line " + std::to_string(line) + "): give it once");
+      }
+      refuseDuplicateKeys(kv.second, path, childKey(key, name), depth + 1, nodes);
+    }
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      refuseDuplicateKeys(n[i], path, key + "[" + std::to_string(i) + "]", depth + 1, nodes);
+    }
+  }
+}
+
+}  // namespace
+
+YAML::Node loadYamlFile(const std::string& path) {
+  // Regular file, at most 1 MB, never blocking: ConfigError naming the file otherwise.
+  const std::string text = readConfigFile(path);
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -147,6 +207,8 @@ YAML::Node loadYamlFile(const std::string& path) {
   if (!root.IsDefined() || root.IsNull()) {
     throw ConfigError(path, "", "the file is empty");
   }
+  std::size_t nodes = 0;
+  refuseDuplicateKeys(root, path, "", 0, nodes);
   return root;
 }
 

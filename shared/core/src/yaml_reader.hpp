@@ -38,6 +38,9 @@ class Field {
   void expectSequence() const;
   size_t size() const { return node_.size(); }
   std::vector<std::string> mapKeys() const;
+  /// @brief Refuses (naming the key and the known ones) a key of this map not in known: a
+  /// misspelt or invented key would otherwise be ignored without a word.
+  void refuseUnknownKeys(const std::vector<std::string>& known) const;
 
   double asDouble() const;  ///< finite number
   int asInt() const;        ///< integer

@@ -62,6 +62,7 @@ struct RobotConfig {
 /// {rows: 3, cols: 3, data} = [fx 0 cx; 0 fy cy; 0 0 1] with fx, fy > 0,
 /// distortion_model: plumb_bob, distortion_coefficients 1x5 (5x1 accepted) k1 k2 p1 p2 k3.
 /// Optional: rectification_matrix (3x3) and projection_matrix (3x4), size-checked, unused.
+/// Any other key (at the top or in a matrix) is refused with the key named.
 CameraIntrinsics loadCameraInfo(const std::string& path);
 /// @brief Reads a robot file (and its calibration). Throws ConfigError naming file and key.
 ///
@@ -71,7 +72,8 @@ CameraIntrinsics loadCameraInfo(const std::string& path);
 /// theta_deg, d_m, a_m, alpha_deg (`joint` is optional: a row without it is fixed),
 /// joints_deg and joint_limits_deg entries for every chain joint (and no other name),
 /// projection.max_range_m, lidar.{pose.{x_m, y_m, z_m, yaw_deg}, range_max_m, beams}.
-/// Keys outside this shape are ignored (room for extensions). Checks: numbers finite;
+/// A key outside this shape is refused (a misspelt limit must not be ignored), and so is a key
+/// given twice in one map (in every ClickGo YAML file). Checks: numbers finite;
 /// speeds, max_range_m, range_max_m > 0; beams > 0; footprint >= 3 vertices, simple, with
 /// area (a clockwise one is stored counter-clockwise); limits min <= max and defaults within
 /// them; joint names unique; optical axes signed and right-handed; the calibration file

@@ -10,7 +10,9 @@
 namespace clickgo::core {
 
 /// @brief Reads one YAML file. Throws ConfigError naming the file for a missing or unreadable
-/// file, a syntax error (with its line and column) and an empty document.
+/// file, anything but a regular file of at most 1 MB (readConfigFile), a syntax error (with its
+/// line and column), an empty document, and a key given twice in one map (naming the key and
+/// both lines) or a document nested too deep or expanding (through aliases) to too many nodes.
 YAML::Node loadYamlFile(const std::string& path);
 
 }  // namespace clickgo::core

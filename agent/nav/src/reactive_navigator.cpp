@@ -9,13 +9,16 @@
 #include <mrpt/nav/reactive/CRobot2NavInterface.h>
 #include <mrpt/poses/CPose2D.h>
 #include <spdlog/spdlog.h>
+#include <stdlib.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <sstream>
+
+#include "clickgo/core/config_file.hpp"
+#include "clickgo/core/user_cache.hpp"
 
 namespace clickgo::nav {
 
@@ -120,12 +123,8 @@ class RobotIf final : public mrpt::nav::CRobot2NavInterface {
 };
 
 std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in)
-    throw core::ConfigError(path, "", "cannot open the navigator configuration");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  // A regular file of at most 1 MB, opened without blocking: ConfigError naming it otherwise.
+  return core::readConfigFile(path);
 }
 
 std::string joinNumbers(const std::vector<double>& v) {
@@ -136,10 +135,28 @@ std::string joinNumbers(const std::vector<double>& v) {
   return os.str();
 }
 
+/// The PTG grid cache of this configuration in the user's own cache directory (0700, owned by
+/// us: a predictable directory in /tmp could be filled first by another local user), or empty
+/// when that directory may not be used (then the grids are built in a private directory).
 std::string defaultCacheDir(const std::string& content) {
+  const core::UserCacheDir root = core::userCacheDir();
+  if (!root.usable) {
+    spdlog::warn("PTG cache not used: {}; the navigation grids are rebuilt for this run",
+                 root.refusal);
+    return {};
+  }
   std::ostringstream os;
   os << std::hex << std::hash<std::string>{}(content);
-  return (std::filesystem::temp_directory_path() / "clickgo-ptg-cache" / os.str()).string();
+  return root.path + "/ptg/" + os.str();
+}
+
+/// A fresh directory only we can open (mkdtemp: random name, mode 0700), or throws.
+std::string privateTempDir() {
+  std::string tmpl = (std::filesystem::temp_directory_path() / "clickgo-ptg-XXXXXX").string();
+  if (::mkdtemp(tmpl.data()) == nullptr) {
+    throw std::runtime_error("cannot create a private directory for the PTG grids");
+  }
+  return tmpl;
 }
 
 }  // namespace
@@ -271,7 +288,16 @@ ReactiveNavigator::ReactiveNavigator(const core::RobotConfig& robot, const std::
                                   std::to_string(std::hash<const void*>{}(this));
   try {
     std::error_code ec;
-    if (std::filesystem::is_directory(dir, ec)) {
+    if (dir.empty()) {  // no trusted cache: build in a private directory, then forget it
+      const std::string once = privateTempDir();
+      try {
+        build(once);
+      } catch (...) {
+        std::filesystem::remove_all(once, ec);
+        throw;
+      }
+      std::filesystem::remove_all(once, ec);
+    } else if (std::filesystem::is_directory(dir, ec)) {
       try {
         build(dir);
       } catch (const core::ConfigError&) {
@@ -284,7 +310,9 @@ ReactiveNavigator::ReactiveNavigator(const core::RobotConfig& robot, const std::
       build(private_dir);
       std::filesystem::rename(private_dir, dir, ec);  // fails harmlessly if another won
     }
-    std::filesystem::remove_all(private_dir, ec);
+    if (!dir.empty()) {
+      std::filesystem::remove_all(private_dir, ec);
+    }
   } catch (const core::ConfigError&) {
     throw;
   } catch (const std::exception& e) {

@@ -58,7 +58,7 @@ struct VelocityCommand {
 
 struct ControllerConfig {
   std::string navigator_ini;   ///< MRPT config (resources/nav/reactive.ini)
-  std::string ptg_cache_dir;   ///< empty = a temp dir per configuration
+  std::string ptg_cache_dir;   ///< empty = the user's cache dir, per configuration
   double stale_frame_s = 2.0;  ///< older frames are refused as stale_frame
   double goal_tolerance_m = 0.01;
   double heading_tolerance_rad = 0.02;

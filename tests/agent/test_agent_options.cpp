@@ -1,6 +1,9 @@
 // clickgo-agent command line (SPEC §3).
 #include <gtest/gtest.h>
+#include <stdlib.h>
 
+#include <filesystem>
+#include <fstream>
 #include <vector>
 
 #include "clickgo/core/version.hpp"
@@ -28,9 +31,11 @@ TEST(AgentOptions, DefaultsAndAllFlags) {
   EXPECT_NE(a.options->robot_file.find("robots/webot.yaml"), std::string::npos);
   EXPECT_NE(a.options->world_file.find("worlds/open_space.yaml"), std::string::npos);
 
-  a = parse({"--robot", "r.yaml", "--world", "w.yaml", "--robot-id", "bot7", "--domain", "232",
-             "--security", "/etc/sec", "--log-json", "--realtime-factor", "2.5", "--sim-noise",
-             "realistic", "--sim-seed", "42", "--video", "h264", "--video-kbps", "600"});
+  a = parse(
+      {"--robot",  "r.yaml",       "--world",    "w.yaml",     "--robot-id", "bot7",
+       "--domain", "232",          "--security", "/etc/sec",   "--log-json", "--realtime-factor",
+       "2.5",      "--sim-noise",  "realistic",  "--sim-seed", "42",         "--video",
+       "h264",     "--video-kbps", "600"});
   ASSERT_TRUE(a.options) << a.message;
   EXPECT_EQ(a.options->robot_id, "bot7");
   EXPECT_EQ(a.options->domain_id, 232);
@@ -75,6 +80,33 @@ TEST(AgentOptions, BadUsageExits2) {
     EXPECT_EQ(a.exit_code, 2) << args.back();
     EXPECT_FALSE(a.message.empty());
   }
+}
+
+TEST(AgentOptions, APresetNameWinsOverAFileOfThatNameInTheWorkingDirectory) {
+  // Files named like presets, in the working directory: a bare name is still the preset (a
+  // file left there must not change the robot), a path names the file.
+  char tmpl[] = "/tmp/clickgo_preset_XXXXXX";
+  ASSERT_NE(::mkdtemp(tmpl), nullptr);
+  const std::string dir = tmpl;
+  std::ofstream(dir + "/webot") << "robot: {name: impostor}\n";
+  std::ofstream(dir + "/open_space") << "bounds_m: [0, 1, 0, 1]\n";
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  std::filesystem::current_path(dir);
+  const auto preset = parse({"--robot", "webot", "--world", "open_space"});
+  const auto local = parse({"--robot", "./webot", "--world", "./open_space"});
+  const auto absent = parse({"--robot", "nosuchpreset", "--world", "open_space"});
+  std::filesystem::current_path(cwd);
+  std::filesystem::remove_all(dir);
+  ASSERT_TRUE(preset.options) << preset.message;
+  EXPECT_NE(preset.options->robot_file.find("robots/webot.yaml"), std::string::npos)
+      << preset.options->robot_file;
+  EXPECT_NE(preset.options->world_file.find("worlds/open_space.yaml"), std::string::npos)
+      << preset.options->world_file;
+  ASSERT_TRUE(local.options) << local.message;
+  EXPECT_EQ(local.options->robot_file, "./webot");
+  EXPECT_EQ(local.options->world_file, "./open_space");
+  ASSERT_TRUE(absent.options) << absent.message;
+  EXPECT_EQ(absent.options->robot_file, "nosuchpreset");  // the loader names it, exit 2
 }
 
 TEST(AgentOptions, VersionExits0WithTheVersion) {

@@ -3,6 +3,7 @@
 
 #include <iostream>
 
+#include "clickgo/core/config_file.hpp"
 #include "clickgo/core/hardware_config.hpp"
 #include "clickgo/core/robot_config.hpp"
 #include "hardware_parts.hpp"
@@ -23,6 +24,17 @@ int runAgentMain(int argc, const char* const* argv) {
   transport::installShutdownHandlers();
   try {
     const AgentOptions& o = *args.options;
+    // Which file a preset name or a path stood for (presets win over local files).
+    std::cerr << "clickgo-agent: robot file " << o.robot_file << '\n'
+              << "clickgo-agent: " << (o.hardware_file.empty() ? "world" : "hardware") << " file "
+              << (o.hardware_file.empty() ? o.world_file : o.hardware_file) << '\n';
+    // Every named file is refused at once if it is not a regular file of at most 1 MB (a
+    // FIFO, a device, a directory, a dangling link), before the navigator's slow start-up.
+    for (const std::string* f : {&o.robot_file, &o.world_file, &o.hardware_file, &o.link_file}) {
+      if (!f->empty()) {
+        (void)core::readConfigFile(*f);
+      }
+    }
     std::unique_ptr<AgentService> agent;
     if (o.hardware_file.empty()) {
       agent = std::make_unique<AgentService>(o, std::cout);

@@ -18,15 +18,23 @@ std::string resourceDir() {
 
 std::string resolveResource(const std::string& arg, const std::string& kind) {
   namespace fs = std::filesystem;
-  std::error_code ec;
-  if (arg.empty() || fs::exists(arg, ec)) {
+  // A bare name (no '/', no .yaml/.yml ending) is a preset name and the preset wins over a
+  // file of that name in the working directory: what the user typed to mean a shipped robot
+  // must not become whatever file another user or a download left in the current directory.
+  // Anything with a '/' or a YAML ending is a path, taken as given (./webot for a local file).
+  auto endsWith = [&arg](const std::string& tail) {
+    return arg.size() >= tail.size() &&
+           arg.compare(arg.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  if (arg.empty() || arg.find('/') != std::string::npos || endsWith(".yaml") || endsWith(".yml")) {
     return arg;
   }
+  std::error_code ec;
   const fs::path candidate = fs::path(resourceDir()) / kind / (arg + ".yaml");
   if (fs::exists(candidate, ec)) {
     return candidate.string();
   }
-  return arg;
+  return arg;  // no such preset: a file of that name (the loader refuses it if there is none)
 }
 
 ParsedArgs parseAgentArgs(int argc, const char* const* argv) {

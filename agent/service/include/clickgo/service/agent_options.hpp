@@ -44,8 +44,10 @@ struct ParsedArgs {
 /// 232 or a non-positive realtime factor too.
 ParsedArgs parseAgentArgs(int argc, const char* const* argv);
 
-/// @brief Resolves a robot or world argument: an existing file as given, otherwise
-/// `<resources>/<kind>/<name>.yaml` when it exists; otherwise the argument unchanged.
+/// @brief Resolves a robot, world or hardware argument. A bare name (no '/' and no .yaml or
+/// .yml ending) is a preset: `<resources>/<kind>/<name>.yaml` when it exists, even if a file
+/// of that name is in the working directory (the preset wins; give ./name for the file).
+/// Anything else, and a name with no preset, is returned unchanged (a path).
 std::string resolveResource(const std::string& arg, const std::string& kind);
 /// @brief The resources directory (env CLICKGO_RESOURCES, else the source tree's).
 std::string resourceDir();

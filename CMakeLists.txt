@@ -15,10 +15,16 @@ option(CLICKGO_ASAN "Build with AddressSanitizer" OFF)
 option(CLICKGO_UBSAN "Build with UndefinedBehaviorSanitizer" OFF)
 option(CLICKGO_BUILD_CONSOLE "Build the Qt5 console" ON)
 option(CLICKGO_BUILD_BENCHMARKS "Build Google Benchmark targets" ON)
+set(CLICKGO_SANITIZE "" CACHE STRING "Sanitizer build: address (with undefined), undefined, thread")
+set_property(CACHE CLICKGO_SANITIZE PROPERTY STRINGS "" address undefined thread)
+option(CLICKGO_FUZZ "libFuzzer targets of tests/fuzz (clang; with CLICKGO_SANITIZE=address)" OFF)
 include(CTest)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(ClickGoWarnings)
+if(CLICKGO_SANITIZE OR CLICKGO_FUZZ)
+  include(ClickGoSanitize)
+endif()
 
 # Third-party dependencies (all Debian 12 packages; see scripts/deps.txt).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

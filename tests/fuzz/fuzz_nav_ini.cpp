@@ -20,7 +20,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const clickgo::core::ConfigError&) {
     return 0;
   }
-  mrpt::config::CConfigFileMemory cfg(content);
+  mrpt::config::CConfigFileMemory cfg;
+  try {
+    cfg.setContent(content);  // as the navigator: a throw here is a ConfigError (exit 2)
+  } catch (const std::exception&) {
+    return 0;
+  }
   const char* nav = "CAbstractPTGBasedReactive";
   const char* sys = "CReactiveNavigationSystem";
   for (const char* k : {"holonomic_method", "motion_decider_method", "ref_distance"}) {

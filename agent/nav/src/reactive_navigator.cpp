@@ -213,7 +213,14 @@ ReactiveNavigator::ReactiveNavigator(const core::RobotConfig& robot, const std::
     : impl_(std::make_unique<Impl>()) {
   Impl& d = *impl_;
   const std::string content = readFile(ini_path);
-  mrpt::config::CConfigFileMemory cfg(content);
+  // MRPT's ini preprocessor ($eval{}, @define) throws std::runtime_error on a malformed line:
+  // a configuration error of this file (exit 2 naming it), not an unexplained failure.
+  mrpt::config::CConfigFileMemory cfg;
+  try {
+    cfg.setContent(content);
+  } catch (const std::exception& e) {
+    throw core::ConfigError(ini_path, "", std::string("cannot parse the ini: ") + e.what());
+  }
   auto require = [&](const std::string& section, const std::string& key) {
     if (!cfg.keyExists(section, key)) {
       throw core::ConfigError(ini_path, section + "." + key, "missing key");

@@ -1,9 +1,10 @@
 // Fuzz target: every inbound DDS message type from raw bytes, as a subscriber receives it.
 // The first byte picks the type; the rest is the serialized payload (4-byte encapsulation
-// header, then CDR) handed to the generated PubSubType's deserialize() exactly as Fast DDS
-// does on receipt, then the transport's withinLimits() and fromIdl() (shared/transport
-// convert.cpp), then, for the console's commands, the agent's validation (validation.cpp).
-// A payload may be refused at each step; nothing may crash or trip a sanitizer.
+// header, then CDR) handed to deserialize() of the type the transport registers (the
+// generated PubSubType behind SafePubSubType) exactly as Fast DDS calls it on receipt, then the
+// transport's withinLimits() and fromIdl() (shared/transport convert.cpp), then, for the console's
+// commands, the agent's validation (validation.cpp). A payload may be refused at each step; nothing
+// may crash or trip a sanitizer.
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 #include <cstddef>
@@ -18,6 +19,7 @@
 #include "commandsPubSubTypes.h"
 #include "convert.hpp"
 #include "robotsPubSubTypes.h"
+#include "safe_type.hpp"
 #include "telemetryPubSubTypes.h"
 
 namespace {
@@ -72,8 +74,10 @@ void writeSeed(const std::string& dir, const char* name, std::uint8_t which) {
 #define CLICKGO_SEED(Message, which) \
   writeSeed<::clickgo::msg::Message##PubSubType, ::clickgo::msg::Message>(dir, #Message, which)
 
+// The type the transport registers (node.cpp): the generated one behind SafePubSubType.
 #define CLICKGO_RECEIVE(Message) \
-  receive<transport::Message, ::clickgo::msg::Message##PubSubType>(data, size, &m)
+  receive<transport::Message,    \
+          transport::detail::SafePubSubType<::clickgo::msg::Message##PubSubType>>(data, size, &m)
 
 }  // namespace
 

@@ -33,6 +33,7 @@
 #include "log.hpp"
 #include "qos.hpp"
 #include "robotsPubSubTypes.h"
+#include "safe_type.hpp"
 #include "telemetryPubSubTypes.h"
 
 namespace clickgo::transport {
@@ -74,13 +75,13 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
 
-/// The generated TopicDataType of each message.
+/// The generated TopicDataType of each message (deserialisation errors caught: safe_type.hpp).
 template <class M>
 struct PubSubOf;
-#define CLICKGO_PUBSUB_OF(Message)                    \
-  template <>                                         \
-  struct PubSubOf<Message> {                          \
-    using Type = ::clickgo::msg::Message##PubSubType; \
+#define CLICKGO_PUBSUB_OF(Message)                                     \
+  template <>                                                          \
+  struct PubSubOf<Message> {                                           \
+    using Type = SafePubSubType<::clickgo::msg::Message##PubSubType>; \
   }
 CLICKGO_PUBSUB_OF(RobotAnnouncement);
 CLICKGO_PUBSUB_OF(VideoFrame);

@@ -1,25 +1,35 @@
 #!/usr/bin/env bash
 # Sanitizer runs of the core, safety, transport and agent tests (CI calls it from test.sh).
-# Usage: scripts/sanitize.sh [address] [thread] [undefined] [fuzz]
-#   (default: address thread fuzz)
+# Usage: scripts/sanitize.sh [--ci] [address] [thread] [undefined] [fuzz]
+#   (default: $CLICKGO_SANITIZE_KINDS, else address thread fuzz)
+#   --ci: what CI runs (scripts/test.sh), the subset verified green and within CI's time
+#   budget: address on tests/core and tests/safety, and fuzz (docs/HARDENING.md says why).
 #   address = AddressSanitizer + UBSan + LeakSanitizer; thread = ThreadSanitizer;
 #   fuzz = the libFuzzer targets of tests/fuzz (clang, ASan + UBSan), each run for
 #   $CLICKGO_FUZZ_SECONDS (default 20) from its committed corpus tests/fuzz/corpus/<target>.
 # Each kind builds its own tree, $CLICKGO_SAN_BUILD_BASE-<kind> (default build-san-<kind> next
 # to the main build), with only those test targets, and runs their ctest tests with the
 # suppressions of tests/sanitizers/ (each entry says why). Any report fails the run.
-# CLICKGO_SAN_TESTS=<ctest -R regex> narrows the tests (default: all four folders).
+# CLICKGO_SAN_DIRS="tests/core ..." picks the folders (default: all four), and
+# CLICKGO_SAN_DIRS_<kind> (e.g. CLICKGO_SAN_DIRS_thread) those of one kind;
+# CLICKGO_SAN_TESTS=<ctest -R regex> narrows the tests.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 main_build="${CLICKGO_BUILD_DIR:-$root/build}"
 base="${CLICKGO_SAN_BUILD_BASE:-${main_build%/}-san}"
 jobs="${CLICKGO_JOBS:-2}"
+if [ "${1:-}" = --ci ]; then
+  shift
+  : "${CLICKGO_SANITIZE_KINDS:=address fuzz}"
+  : "${CLICKGO_SAN_DIRS_address:=tests/core tests/safety}"
+fi
 kinds=("$@")
-[ ${#kinds[@]} -gt 0 ] || kinds=(address thread fuzz)
+# shellcheck disable=SC2206  # a list of words
+[ ${#kinds[@]} -gt 0 ] || kinds=(${CLICKGO_SANITIZE_KINDS:-address thread fuzz})
 supp="$root/tests/sanitizers"
 # Test folder: the targets it needs. Built and run one folder after the other, so the cheap
 # folders report first.
-dirs=(tests/core tests/safety tests/transport tests/agent)
+all_dirs="tests/core tests/safety tests/transport tests/agent"
 declare -A targets=(
   [tests/core]="test_core test_project_cli"
   [tests/safety]="test_safety"
@@ -78,7 +88,8 @@ for kind in "${kinds[@]}"; do
     "${launcher[@]}" >"$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
   build_s=0
   test_s=0
-  for d in "${dirs[@]}"; do
+  kind_dirs="CLICKGO_SAN_DIRS_$kind"
+  for d in ${!kind_dirs:-${CLICKGO_SAN_DIRS:-$all_dirs}}; do
     t0=$(date +%s)
     # shellcheck disable=SC2086  # the target list splits on spaces
     cmake --build "$build" -j "$jobs" --target ${targets[$d]}

@@ -17,12 +17,19 @@ function(clickgo_idl_library target gen_dir comment)
     list(APPEND outputs ${gen_dir}/${name}.h ${gen_dir}/${name}.cxx
                         ${gen_dir}/${name}PubSubTypes.h ${gen_dir}/${name}PubSubTypes.cxx)
   endforeach()
+  # Bounds the sequences the generated code would size from the wire (bound_sequences.cmake).
+  set(bound_commands)
+  foreach(name IN LISTS ARGN)
+    list(APPEND bound_commands COMMAND ${CMAKE_COMMAND} -DFILE=${gen_dir}/${name}.cxx -P
+         ${CMAKE_SOURCE_DIR}/idl/bound_sequences.cmake)
+  endforeach()
   add_custom_command(
     OUTPUT ${outputs}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
     COMMAND ${CLICKGO_FASTDDSGEN} -replace -d ${gen_dir} -I ${CMAKE_CURRENT_SOURCE_DIR}
             ${sources}
-    DEPENDS ${sources}
+    ${bound_commands}
+    DEPENDS ${sources} ${CMAKE_SOURCE_DIR}/idl/bound_sequences.cmake
     COMMENT "fastddsgen: ${comment}"
     VERBATIM)
   set(cxx ${outputs})

@@ -51,10 +51,11 @@ fuzz() {
   local build="$base-fuzz" start built t seconds="${CLICKGO_FUZZ_SECONDS:-20}"
   start=$(date +%s)
   echo "== sanitize: fuzz in $build"
+  mkdir -p "$build"
   CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DBUILD_TESTING=ON -DCLICKGO_FUZZ=ON -DCLICKGO_SANITIZE=address -DCLICKGO_BUILD_CONSOLE=OFF \
-    -DCLICKGO_BUILD_BENCHMARKS=OFF "${launcher[@]}" >"$build.configure.log" 2>&1 ||
-    { cat "$build.configure.log"; return 1; }
+    -DCLICKGO_BUILD_BENCHMARKS=OFF "${launcher[@]}" >"$build/configure.log" 2>&1 ||
+    { cat "$build/configure.log"; return 1; }
   cmake --build "$build" -j "$jobs" --target clickgo_fuzz
   built=$(date +%s)
   mkdir -p "$build/artifacts"
@@ -85,7 +86,7 @@ for kind in "${kinds[@]}"; do
   echo "== sanitize: $kind in $build"
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUILD_TESTING=ON \
     -DCLICKGO_SANITIZE="$kind" -DCLICKGO_BUILD_CONSOLE=OFF -DCLICKGO_BUILD_BENCHMARKS=OFF \
-    "${launcher[@]}" >"$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
+    "${launcher[@]}" >"$build/configure.log" 2>&1 || { cat "$build/configure.log"; exit 1; }
   build_s=0
   test_s=0
   kind_dirs="CLICKGO_SAN_DIRS_$kind"

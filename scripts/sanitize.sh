@@ -41,7 +41,10 @@ if command -v ccache >/dev/null 2>&1; then
 fi
 # Runtime options: every report is an error. Set before the build too: gtest_discover_tests
 # runs the test programs while building.
-export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:detect_stack_use_after_return=0:check_initialization_order=1:strict_init_order=0"
+# new_delete_type_mismatch=0: Fast DDS 2.9's RTPSWriter::~RTPSWriter (inside libfastrtps, on
+# every DataWriter deleted) frees an 88-byte object with a 56-byte sized delete; ASan cannot
+# scope this check to one library, so it is off (core and safety were clean with it on).
+export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:detect_stack_use_after_return=0:check_initialization_order=1:strict_init_order=0:new_delete_type_mismatch=0"
 export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="suppressions=$supp/ubsan.supp:print_stacktrace=1:halt_on_error=1:print_summary=1"
 export TSAN_OPTIONS="suppressions=$supp/tsan.supp:print_suppressions=0:second_deadlock_stack=1:history_size=4"

@@ -33,3 +33,7 @@ set_tests_properties(Docs.NoCitationOfTheOldSpecification Docs.CitationCheckFind
                      PROPERTIES LABELS "docs" TIMEOUT 60)
 set_tests_properties(Docs.CitationCheckFindsACitation
                      PROPERTIES PASS_REGULAR_EXPRESSION "src/cites.cpp: // the robot file")
+clickgo_add_subdirectory_if_present(hardening)
+if(CLICKGO_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -437,8 +437,12 @@ struct AgentService::Impl {
   /// What the cycle read from the driver, on the wire.
   void publishSensed(const cycle::Sensed& in, double t) {
     if (const auto& odom = in.odometry) {
-      if (t >= next_odom_s) {
+      // At kOdomPeriodS, and at once when the base starts or stops moving: the operator
+      // sees the robot react without the period's sampling delay.
+      const bool moving = std::abs(odom->v_mps) > 1e-3 || std::abs(odom->w_radps) > 1e-3;
+      if (t >= next_odom_s || moving != odom_moving) {
         next_odom_s = t + kOdomPeriodS;
+        odom_moving = moving;
         transport::Odometry o;
         o.stamp_s = wallStamp(odom->stamp_s);
         o.pose = controller.pose();
@@ -641,6 +645,7 @@ struct AgentService::Impl {
   std::unique_ptr<transport::Writer<transport::VideoFrame>> video_w;
   std::unique_ptr<transport::Writer<transport::RobotDescription>> description_w;
   std::unique_ptr<transport::Writer<transport::Odometry>> odometry_w;
+  bool odom_moving = false;  ///< in the last odometry published
   std::unique_ptr<transport::Writer<transport::Scan>> scan_w;
   std::unique_ptr<transport::Writer<transport::NavStatus>> status_w;
   std::unique_ptr<transport::Writer<transport::Path>> path_w;
